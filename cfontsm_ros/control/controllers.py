@@ -1,0 +1,296 @@
+"""The five controllers behind one interface, after ros2_controllers' ``update()`` pattern.
+
+All torques are joint-side motor torques ``tau_m`` (N m), positions rad, velocities rad/s.
+Every controller is built from a gain set validated against its :attr:`Controller.GAINS`
+(per-joint arrays), and per tick::
+
+    tau = ctrl.update(t, q, q_d, dq_d, ddq_d, dq=None, tau_applied=None)
+
+``t`` is the position sample's time stamp (s), used for the numerical derivatives; the tick
+itself is taken as one control period ``dt``. ``dq`` is the measured velocity if the caller has
+one (else differenced from ``q``); ``tau_applied`` is the torque really applied over the last
+period if the caller knows it (else this controller's own saturated output). The output is
+clamped to ``torque_limit`` per joint and always finite: a non-finite input raises
+:class:`NonFiniteInputError` before any state changes; a non-finite result raises
+:class:`NumericalFault`. Internal signals for logging are in :attr:`Controller.signals`.
+
+1. ``cfontsm``: eq. 10 manifold, TDE, fast-TSM reaching law (the proposed scheme)
+2. ``fontsm_integral``: the earlier FONTSM, ``s = de + a D^(l-1)[sig(e)^b]``, same TDE and law
+3. ``fontsm_derivative``: ``s = de + a D^l[sig(e)^b]``, same TDE and law
+4. ``tdc_pd``: classic time-delay control, ``tau = N_hat + Mbar (ddq_d + Kd de + Kp e)``
+5. ``pid``: independent-joint PID with output clamp and anti-windup
+
+Torque law of the sliding-mode ones (ds = dde + v from the manifold, plant Mbar ddq + N = tau)::
+
+    tau = N_hat + Mbar (ddq_d + v + K1 s + K2 sig(s)^gamma)   so that  ds = -K1 s - K2 sig(s)^gamma
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Mapping
+
+import numpy as np
+
+from .differentiator import Differentiator
+from .errors import NonFiniteInputError, NumericalFault
+from .gains import GainSpec, fraction, non_negative, positive, validate
+from .manifold import Manifold
+from .reaching_law import reaching_term
+from .tde import TimeDelayEstimator
+
+TORQUE_LIMIT = positive("torque_limit", "N m", "output clamp, joint side")
+MBAR = positive("mbar", "kg m^2", "TDE inertia Mbar (diagonal), 0 < Mbar < 2 M")
+TDE_CUTOFF = non_negative("tde_cutoff_hz", "Hz", "low-pass cutoff on N_hat, 0 = off")
+REACHING = (
+    positive("k1", "1/s", "reaching law K1 (linear)"),
+    positive("k2", "(rad/s)^(1-gamma)/s", "reaching law K2 (power)"),
+    fraction("gamma", "reaching law exponent"),
+)
+
+
+def _vector(name: str, x, n: int) -> np.ndarray:
+    v = np.asarray(x, dtype=float)
+    if v.shape != (n,):
+        raise ValueError(f"input '{name}' must have shape ({n},), got {v.shape}")
+    if not np.isfinite(v).all():
+        raise NonFiniteInputError(name, v.tolist())
+    return v
+
+
+class Controller:
+    """Base class: input checks, differentiation, clamping, gain updates, signals."""
+
+    name: ClassVar[str]
+    GAINS: ClassVar[tuple[GainSpec, ...]]
+    SIGNALS: ClassVar[tuple[str, ...]] = ("e", "de")
+
+    def __init__(self, gains: Mapping, n_joints: int, dt: float):
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        self.n, self.dt = int(n_joints), float(dt)
+        # Samples closer than half a period are not differenced; a 10-period gap restarts.
+        self._diff = Differentiator(self.n, min_dt=0.5 * dt, max_gap=10.0 * dt)
+        self.gains = validate(self.GAINS, gains, self.n)
+        self._build()
+        self.reset()
+
+    def set_gains(self, values: Mapping) -> None:
+        """Change some or all gains; the merged set is validated whole, then applied at once.
+
+        State is kept (see each controller); the torque changes only as the new gains imply.
+        """
+        merged = validate(self.GAINS, {**self.gains, **values}, self.n)
+        self.gains = merged
+        self._apply_gains()
+
+    def reset(self) -> None:
+        """Forget all history: derivatives, estimates, fractional memories, integrators."""
+        self._diff.reset()
+        self._tau = np.zeros(self.n)
+        self.saturated = np.zeros(self.n, dtype=bool)
+        self.signals = {k: np.zeros(self.n) for k in self.SIGNALS}
+        self._reset()
+
+    def update(self, t: float, q, q_d, dq_d, ddq_d, *, dq=None, tau_applied=None) -> np.ndarray:
+        """One control period; returns the clamped joint torque command (N m, new array)."""
+        n = self.n
+        if not np.isfinite(t):
+            raise NonFiniteInputError("t", t)
+        q, q_d = _vector("q", q, n), _vector("q_d", q_d, n)
+        dq_d, ddq_d = _vector("dq_d", dq_d, n), _vector("ddq_d", ddq_d, n)
+        if dq is not None:
+            dq = _vector("dq", dq, n)
+        if tau_applied is not None:
+            self._tau = _vector("tau_applied", tau_applied, n)
+        accepted = self._diff.update(float(t), q)
+        e = q_d - q
+        de = dq_d - (self._diff.dq if dq is None else dq)
+        with np.errstate(over="ignore", invalid="ignore"):
+            raw = self._law(e, de, ddq_d, accepted)
+        limit = self.gains["torque_limit"]
+        tau = np.clip(raw, -limit, limit)
+        if not np.isfinite(tau).all():
+            raise NumericalFault(f"{self.name}: non-finite torque {raw.tolist()}; reset() needed")
+        self.saturated = raw != tau
+        self.signals["e"], self.signals["de"] = e, de
+        self._tau = tau
+        return tau.copy()
+
+    # Subclass hooks
+    def _build(self) -> None:
+        pass
+
+    def _apply_gains(self) -> None:
+        pass
+
+    def _reset(self) -> None:
+        pass
+
+    def _law(self, e, de, ddq_d, accepted) -> np.ndarray:
+        raise NotImplementedError
+
+
+class _TDEController(Controller):
+    """Controllers with the TDE element: ``N_hat`` from the applied torque and ``ddq``."""
+
+    SIGNALS = ("e", "de", "N_hat")
+
+    def _build(self) -> None:
+        self._tde = TimeDelayEstimator(self.n)
+
+    def _reset(self) -> None:
+        self._tde.reset()
+        self._estimated = False
+
+    def _estimate(self, accepted: bool) -> np.ndarray:
+        d = self._diff
+        if accepted and d.count == 3:
+            g = self.gains
+            self._tde.update(g["mbar"], self._tau, d.ddq, d.spacing, g["tde_cutoff_hz"],
+                             first=not self._estimated)
+            self._estimated = True
+        self.signals["N_hat"] = self._tde.n_hat
+        return self._tde.n_hat
+
+
+class _SlidingModeTDC(_TDEController):
+    """TDE + a fractional NTSM manifold + the fast-TSM reaching law.
+
+    Gain changes keep the fractional memories, the TDE estimate and the derivatives.
+    """
+
+    SIGNALS = ("e", "de", "s", "N_hat")
+
+    def _terms(self) -> dict:
+        raise NotImplementedError
+
+    def _build(self) -> None:
+        self._manifold = Manifold(self.n, self.dt, **self._terms())
+        super()._build()
+
+    def _apply_gains(self) -> None:
+        self._manifold.set_gains(**self._terms())
+
+    def _reset(self) -> None:
+        self._manifold.reset()
+        super()._reset()
+
+    def _law(self, e, de, ddq_d, accepted):
+        g = self.gains
+        n_hat = self._estimate(accepted)
+        s, v = self._manifold.update(e, de)
+        self.signals["s"] = s
+        u = ddq_d + v + reaching_term(s, g["k1"], g["k2"], g["gamma"])
+        return n_hat + g["mbar"] * u
+
+
+class CFONTSM(_SlidingModeTDC):
+    """The proposed law: ``s = de + a1 D^l1[sig(e)^b1] + a2 D^(l2-1)[sig(e)^b2]`` (eq. 10)."""
+
+    name = "cfontsm"
+    GAINS = (
+        MBAR,
+        positive("a1", "", "gain of the fractional-derivative term"),
+        fraction("lambda1", "order l1 of the fractional derivative"),
+        fraction("b1", "exponent of the derivative term"),
+        positive("a2", "", "gain of the fractional-integral term"),
+        fraction("lambda2", "l2: the integral has order 1 - l2"),
+        fraction("b2", "exponent of the integral term"),
+        *REACHING, TDE_CUTOFF, TORQUE_LIMIT,
+    )
+
+    def _terms(self):
+        g = self.gains
+        return dict(a1=g["a1"], l1=g["lambda1"], b1=g["b1"],
+                    a2=g["a2"], l2=g["lambda2"], b2=g["b2"])
+
+
+_ONE_TERM = (
+    MBAR,
+    positive("a", "", "gain of the fractional term"),
+    fraction("lambda", "fractional order parameter l"),
+    fraction("b", "exponent of the fractional term"),
+    *REACHING, TDE_CUTOFF, TORQUE_LIMIT,
+)
+
+
+class FONTSMIntegral(_SlidingModeTDC):
+    """The earlier FONTSM (the paper's ref. [48]): ``s = de + a D^(l-1)[sig(e)^b]``."""
+
+    name = "fontsm_integral"
+    GAINS = _ONE_TERM
+
+    def _terms(self):
+        g = self.gains
+        return dict(a2=g["a"], l2=g["lambda"], b2=g["b"])
+
+
+class FONTSMDerivative(_SlidingModeTDC):
+    """FONTSM with only the fractional-derivative term: ``s = de + a D^l[sig(e)^b]``."""
+
+    name = "fontsm_derivative"
+    GAINS = _ONE_TERM
+
+    def _terms(self):
+        g = self.gains
+        return dict(a1=g["a"], l1=g["lambda"], b1=g["b"])
+
+
+class TDCPD(_TDEController):
+    """Classic time-delay control: ``tau = N_hat + Mbar (ddq_d + Kd de + Kp e)``."""
+
+    name = "tdc_pd"
+    GAINS = (
+        MBAR,
+        positive("kp", "1/s^2", "proportional gain (acceleration per rad)"),
+        positive("kd", "1/s", "derivative gain (acceleration per rad/s)"),
+        TDE_CUTOFF, TORQUE_LIMIT,
+    )
+
+    def _law(self, e, de, ddq_d, accepted):
+        g = self.gains
+        return self._estimate(accepted) + g["mbar"] * (ddq_d + g["kd"] * de + g["kp"] * e)
+
+
+class PID(Controller):
+    """Independent-joint PID, ``tau = Kp e + i_term + Kd de``, as ros2_controllers' pid.
+
+    The state is the integral term itself (N m), ``i_term += Ki e dt``, so changing Ki never
+    makes the torque jump. Anti-windup: ``|i_term| <= i_clamp``, and no integration while the
+    output is saturated in the direction the error pushes (conditional integration).
+    """
+
+    name = "pid"
+    GAINS = (
+        non_negative("kp", "N m/rad", "proportional gain"),
+        non_negative("ki", "N m/(rad s)", "integral gain"),
+        non_negative("kd", "N m s/rad", "derivative gain"),
+        non_negative("i_clamp", "N m", "bound on the integral term"),
+        TORQUE_LIMIT,
+    )
+    SIGNALS = ("e", "de", "i_term")
+
+    def _reset(self) -> None:
+        self._i = np.zeros(self.n)
+
+    def _law(self, e, de, ddq_d, accepted):
+        g = self.gains
+        winding = self.saturated & (np.sign(e) == np.sign(self._tau))
+        i = np.where(winding, self._i, self._i + g["ki"] * e * self.dt)
+        self._i = np.clip(i, -g["i_clamp"], g["i_clamp"])
+        self.signals["i_term"] = self._i
+        return g["kp"] * e + self._i + g["kd"] * de
+
+
+CONTROLLERS: dict[str, type[Controller]] = {
+    c.name: c for c in (CFONTSM, FONTSMIntegral, FONTSMDerivative, TDCPD, PID)
+}
+
+
+def make_controller(kind: str, gains: Mapping, n_joints: int, dt: float) -> Controller:
+    """Build the controller named ``kind`` (one of :data:`CONTROLLERS`)."""
+    try:
+        cls = CONTROLLERS[kind]
+    except KeyError:
+        raise ValueError(f"unknown controller '{kind}'; expected one of {list(CONTROLLERS)}") from None
+    return cls(gains, n_joints, dt)

@@ -1,0 +1,193 @@
+"""Streaming Grünwald–Letnikov fractional derivatives and integrals with bounded cost.
+
+One sample in, one value out, vectorised over n signals sampled every ``dt`` seconds::
+
+    D^a x(t_k) ~ dt^-a * sum_{j=0..k} w_j x_{k-j},  w_0 = 1,  w_j = w_{j-1} (1 - (a + 1) / j)
+
+(``a > 0`` a derivative, ``a < 0`` the integral of order ``-a``; applied to raw samples from
+``t_0`` this is the Riemann–Liouville form, first-order accurate in ``dt``).
+
+The full sum costs O(k) per step. Here the newest ``window`` weights are applied exactly and
+the tail ``j >= window`` uses a sum of exponentials, ``w_j ~ sum_i c_i exp(-s_i j)``, so each
+step costs O(window + m) whatever the run time. The expansion comes from the exact identity
+(j >= 1, Beta integral, t = exp(-s))::
+
+    w_j = -(sin(pi a) / pi) * Int_0^inf exp(-s (j - a)) (1 - exp(-s))^a ds
+
+discretised with the trapezoidal rule in ``u = ln s`` (step h, error ~ exp(-pi^2 / h), as in
+McLean, "Exponential sum approximations for t^-beta", 2018). Nodes slower than
+``s_c = tol / horizon`` are lumped into one mode; that costs at most ``j s_c <= tol`` for
+``j <= horizon``. Every ``w_j`` with ``window <= j <= horizon`` is within relative ``tol`` of the
+exact weight (checked when the coefficients are built), so the output deviates from the exact
+full-history GL value by at most ``tol * dt^-a * sum_j |w_j| |x_{k-j}|``. With the defaults
+(tol 1e-6, horizon 2^34 samples) that holds for 198 days at 1 kHz, with m = 79 modes.
+The check uses the rates as rounded to float64 (``exp(-s)`` is 1.0 for s < 1.1e-16), which
+is what limits the horizon.
+
+Unlike short-memory truncation, which loses an unbounded part of an integral
+(``(t^b - L^b) / Gamma(1 + b)`` for a constant input), nothing is forgotten here.
+
+The exponential grid does not depend on the order, so :meth:`GrunwaldLetnikov.set_orders`
+changes the orders and keeps the history exactly.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.special import gamma, poch
+
+DEFAULT_WINDOW = 32
+DEFAULT_TOL = 1e-6
+DEFAULT_HORIZON = 2**34
+
+
+def gl_weights(order: float, count: int) -> np.ndarray:
+    """The first ``count`` Grünwald–Letnikov weights ``w_j`` of ``order`` (exact recursion)."""
+    w = np.empty(count)
+    w[0] = 1.0
+    j = np.arange(1, count)
+    w[1:] = np.cumprod(1.0 - (order + 1.0) / j)
+    return w
+
+
+def gl_weight_exact(order: float, j: np.ndarray) -> np.ndarray:
+    """``w_j = Gamma(j - a) / (Gamma(-a) Gamma(j + 1))`` for j >= 1, accurate for huge j."""
+    j = np.asarray(j, dtype=float)
+    return 1.0 / (poch(j - order, 1.0 + order) * gamma(-order))
+
+
+@lru_cache(maxsize=8)
+def _grid(window: int, tol: float, horizon: int) -> tuple[np.ndarray, float]:
+    """Nodes ``s_i`` (ascending; index 0 is the lumped slow mode) and the step h in ln s."""
+    h = 9.2 / (np.log(1.0 / tol) + 5.5)  # err ~ exp(4.1 - 9.2 / h), measured over |a| <= 0.999
+    u_min = np.log(tol / horizon)
+    u_max = np.log((np.log(1.0 / tol) + 10.0) / window)  # exp(-s window) negligible beyond
+    u = u_min + h * np.arange(int(np.ceil((u_max - u_min) / h)) + 1)
+    # Index 0: one slow mode standing for every node below u_min (order-independent rate).
+    return np.exp(np.concatenate(([u_min - h], u))), h
+
+
+@lru_cache(maxsize=64)
+def _tail(order: float, window: int, tol: float, horizon: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rates ``r_i = exp(-s_i)`` and coefficients ``c_i`` with ``w_j ~ sum_i c_i r_i^j``."""
+    s, h = _grid(window, tol, horizon)
+    pref = -np.sin(np.pi * order) / np.pi
+    c = pref * h * s * np.exp(order * s) * (-np.expm1(-s)) ** order
+    # Lumped mode: the trapezoid nodes u_min - h, u_min - 2h, ... summed in closed form
+    # (there s << 1, so the integrand is s^(1 + a) to rounding).
+    q = np.exp(-h * (1.0 + order))
+    c[0] = pref * h * s[0] ** (1.0 + order) / (1.0 - q)
+    _check_tail(order, s, c, window, tol, horizon)
+    return np.exp(-s), c
+
+
+def _check_tail(order, s, c, window, tol, horizon):
+    j = np.unique(np.concatenate((
+        np.arange(window, 8 * window),
+        np.round(np.geomspace(window, horizon, 2000)),
+    )))
+    log_r = np.log(np.exp(-s))  # the rates the recursion really uses
+    approx = np.exp(np.outer(j, log_r)) @ c
+    err = np.max(np.abs(approx / gl_weight_exact(order, j) - 1.0))
+    if not err <= tol:
+        raise ValueError(f"exponential tail of order {order} misses tol {tol}: {err:.3g}")
+
+
+class GrunwaldLetnikov:
+    """Streaming GL operator on n signals, each with its own order in (-1, 1), order != 0.
+
+    Positive orders are derivatives, negative ones integrals. ``step(x)`` returns
+    ``D^a x`` at the newest sample; :attr:`rate` then holds ``D^(a+1) x``, which is exactly the
+    first difference of the output divided by dt (so a sliding manifold built from this
+    operator and its rate are consistent to rounding). Units: output is input units times
+    s^-a; rate is input units times s^-(a+1).
+    """
+
+    def __init__(self, orders, dt: float, *, window: int = DEFAULT_WINDOW,
+                 tol: float = DEFAULT_TOL, horizon: int = DEFAULT_HORIZON):
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        if int(window) < 2:
+            raise ValueError(f"window must be at least 2 samples, got {window!r}")
+        if not 0 < tol < 1e-2:
+            raise ValueError(f"tol must be in (0, 1e-2), got {tol!r}")
+        self.dt = float(dt)
+        self.window = int(window)
+        self.tol = float(tol)
+        self.horizon = int(horizon)
+        orders = np.atleast_1d(np.asarray(orders, dtype=float))
+        self.n = orders.size
+        self._r = np.exp(-_grid(self.window, self.tol, self.horizon)[0])
+        # State per signal: [x leaving the window | window, oldest..newest | tail modes z_i].
+        self._state = np.zeros((self.n, 1 + self.window + self._r.size))
+        self.set_orders(orders)
+        self.rate = np.zeros(self.n)
+
+    def set_orders(self, orders) -> None:
+        """Change the orders; the history is kept, so the next output uses the whole past."""
+        orders = np.broadcast_to(np.asarray(orders, dtype=float), (self.n,)).copy()
+        for a in orders:
+            if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
+                raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
+        self.orders = orders
+        nw = self.window
+        coef = np.zeros((self.n, 2, self._state.shape[1]))
+        for i, a in enumerate(orders):
+            r, c = _tail(float(a), nw, self.tol, self.horizon)
+            cw = c * r**nw  # tail starts at j = window: z_i = sum_m r_i^m x_{k-window-m}
+            w = gl_weights(a, nw)
+            # y = sum_j w_j x_{k-j} + sum_i cw_i (r_i z_i + x_out)
+            coef[i, 0, 1:nw + 1] = w[::-1]
+            coef[i, 0, 0] = cw.sum()
+            coef[i, 0, nw + 1:] = cw * r
+            # y_k - y_{k-1} with the same coefficients: window weights differenced, x_out leaves
+            dw = np.diff(w, prepend=0.0)
+            coef[i, 1, 1:nw + 1] = dw[::-1]
+            coef[i, 1, 0] = cw.sum() - w[-1]
+            coef[i, 1, nw + 1:] = cw * (r - 1.0)
+            coef[i, 0] *= self.dt ** -a
+            coef[i, 1] *= self.dt ** (-a - 1.0)
+        self._coef = coef
+
+    def reset(self) -> None:
+        """Forget the history (the signal is taken as zero before the next sample)."""
+        self._state[:] = 0.0
+        self.rate = np.zeros(self.n)
+
+    def step(self, x) -> np.ndarray:
+        """Take one sample per signal (shape (n,)); return the operator's output (new array)."""
+        st, nw = self._state, self.window
+        st[:, :nw] = st[:, 1:nw + 1]  # oldest sample moves to the x_out slot
+        st[:, nw] = x
+        out = np.matmul(self._coef, st[:, :, None])
+        z = st[:, nw + 1:]
+        z *= self._r
+        z += st[:, :1]
+        self.rate = out[:, 1, 0]
+        return out[:, 0, 0]
+
+
+def _check_order(order):
+    order = np.asarray(order, dtype=float)
+    if not np.all(np.isfinite(order) & (order > 0.0) & (order < 1.0)):
+        raise ValueError(f"order must be in (0, 1), got {order!r}")
+    return order
+
+
+class Derivative(GrunwaldLetnikov):
+    """Fractional derivative ``D^order`` (0 < order < 1) of n signals sampled every dt s."""
+
+    def __init__(self, order, dt: float, n: int = 1, **kwargs):
+        super().__init__(np.broadcast_to(_check_order(order), (n,)), dt, **kwargs)
+
+
+class Integral(GrunwaldLetnikov):
+    """Fractional integral ``I^order = D^-order`` (0 < order < 1) of n signals every dt s.
+
+    The manifold term ``D^(l - 1)`` is ``Integral(1 - l, ...)``.
+    """
+
+    def __init__(self, order, dt: float, n: int = 1, **kwargs):
+        super().__init__(-np.broadcast_to(_check_order(order), (n,)), dt, **kwargs)

@@ -1,0 +1,77 @@
+"""Fractional-order nonsingular terminal sliding manifolds (eq. 10 and its one-term forms).
+
+Per joint, with ``e = q_d - q`` (rad), ``de`` (rad/s) and ``sig(x)^b = |x|^b sign(x)``::
+
+    s = de + a1 D^l1[sig(e)^b1 - sig(e_0)^b1] + a2 D^(l2 - 1)[sig(e)^b2]       (rad/s)
+
+``D^(l2 - 1)`` is the fractional integral of order ``1 - l2``. The derivative term subtracts
+its value at the first sample after :meth:`reset` (the Caputo form): a Riemann–Liouville
+derivative of a nonzero initial error starts with ``e_0^b1 dt^-l1`` and its rate with
+``dt^-(l1+1)``, a torque spike at enable. Either term may be absent (``a = None``), giving the
+earlier FONTSM with only the integral term or the one with only the derivative term.
+
+:meth:`update` also returns ``v = a1 D^(l1+1)[.] + a2 D^l2[.]`` so that ``ds = dde + v``. Both
+come from the same :class:`GrunwaldLetnikov` state, so ``v`` is exactly the first difference of
+the fractional part of ``s`` over dt.
+
+Changing gains keeps the fractional memory: new orders re-weigh the same history; new
+exponents b apply to samples from then on (the stored history of ``sig(e)^b`` is kept).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .fractional import GrunwaldLetnikov
+
+
+def sig(x: np.ndarray, b) -> np.ndarray:
+    """``|x|^b sign(x)``, element-wise."""
+    return np.sign(x) * np.abs(x) ** b
+
+
+class Manifold:
+    """One bank of fractional operators for both terms of all n joints."""
+
+    def __init__(self, n: int, dt: float, *, a1=None, l1=None, b1=None,
+                 a2=None, l2=None, b2=None):
+        self.n = n
+        self._derivative = a1 is not None
+        self._integral = a2 is not None
+        if not (self._derivative or self._integral):
+            raise ValueError("a manifold needs a derivative term, an integral term or both")
+        self._bank = GrunwaldLetnikov(self._orders(l1, l2), dt)
+        self._x = np.zeros(self._bank.n)
+        self._e0 = None
+        self.set_gains(a1=a1, l1=l1, b1=b1, a2=a2, l2=l2, b2=b2)
+
+    def _orders(self, l1, l2):
+        return np.concatenate([np.asarray(l1, float)] * self._derivative +
+                              [np.asarray(l2, float) - 1.0] * self._integral)
+
+    def set_gains(self, *, a1=None, l1=None, b1=None, a2=None, l2=None, b2=None) -> None:
+        """Set all gains of the terms this manifold has (arrays of n); the memory is kept."""
+        self._bank.set_orders(self._orders(l1, l2))
+        self._a = np.concatenate([np.asarray(a1, float)] * self._derivative +
+                                 [np.asarray(a2, float)] * self._integral)
+        self._b = np.concatenate([np.asarray(b1, float)] * self._derivative +
+                                 [np.asarray(b2, float)] * self._integral)
+
+    def reset(self) -> None:
+        self._bank.reset()
+        self._e0 = None
+
+    def update(self, e: np.ndarray, de: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Advance one period; return ``(s, v)`` with ``ds = dde + v`` (rad/s, rad/s^2)."""
+        n = self.n
+        if self._e0 is None:
+            self._e0 = e.copy()
+        x = self._x
+        x[:] = sig(np.tile(e, self._bank.n // n), self._b)
+        if self._derivative:
+            x[:n] -= sig(self._e0, self._b[:n])
+        y = self._a * self._bank.step(x)
+        v = self._a * self._bank.rate
+        if self._derivative and self._integral:
+            return de + y[:n] + y[n:], v[:n] + v[n:]
+        return de + y, v

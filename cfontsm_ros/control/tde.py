@@ -1,0 +1,40 @@
+"""Time delay estimation (TDE) of the lumped dynamics N in ``Mbar ddq + N = tau_m`` (eq. 8).
+
+``N_hat(t) = tau_m(t - L) - Mbar ddq(t - L)``, L one sample: the torque really applied over
+the last period (after saturation, N m) and the acceleration one sample ago (rad/s^2, from
+:class:`Differentiator`). ``Mbar`` (kg m^2, diagonal) must satisfy ``0 < Mbar < 2 M`` for the
+estimation error to contract; smaller is safer, larger rejects disturbances better.
+
+Optional low-pass: ``N_hat`` goes through a first-order filter of cutoff ``cutoff_hz``
+(0 = off). Encoder quantisation q_res makes the raw ``ddq`` jump by ``q_res / dt^2`` (157
+rad/s^2 for 0.009 degrees at 1 kHz), which ``Mbar`` turns into torque noise; the filter
+divides that noise but delays the estimate by about ``1 / (2 pi cutoff_hz)``, so N_hat lags
+the true N and the usable ``Mbar`` range shrinks. Typical cutoffs are 20-100 Hz at 1 kHz. The
+filter acts on the whole estimate, so torque and acceleration stay aligned in time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class TimeDelayEstimator:
+    """TDE of N per joint, updated when a new position sample was accepted, else held."""
+
+    def __init__(self, n: int):
+        self.n_hat = np.zeros(n)
+
+    def reset(self) -> None:
+        self.n_hat = np.zeros(self.n_hat.size)
+
+    def update(self, mbar: np.ndarray, tau_applied: np.ndarray, ddq: np.ndarray,
+               sample_dt: float, cutoff_hz: np.ndarray, first: bool) -> np.ndarray:
+        """New estimate from the last applied torque and ``ddq``; ``first`` skips the filter."""
+        raw = tau_applied - mbar * ddq
+        if first:
+            self.n_hat = raw
+        else:
+            # cutoff 0 -> alpha 1 (no filter)
+            alpha = np.where(cutoff_hz > 0.0, -np.expm1(-2.0 * np.pi * cutoff_hz * sample_dt), 1.0)
+            self.n_hat = self.n_hat + alpha * (raw - self.n_hat)
+        return self.n_hat

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>cfontsm_ros</name>
+  <version>0.1.0</version>
+  <description>
+    TDE-based continuous fractional-order nonsingular terminal sliding mode (CFONTSM) control
+    for a 2-DoF cable-driven arm: a ROS-free control core (streaming fractional operators, TDE,
+    CFONTSM and baselines), plant models and an offline simulator.
+  </description>
+  <maintainer email="maintainers@cfontsm-ros.invalid">cfontsm_ros maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,31 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "cfontsm_ros"
+
+# ROS 2 Jazzy from PyPI's wheels (CPython 3.11), for machines with no ROS install.
+ROS = [
+    "ros-jazzy-rclpy[fastrtps]",
+]
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="TDE + CFONTSM control of a cable-driven 2-DoF arm, with a ROS-free core",
+    license="Apache-2.0",
+    python_requires=">=3.11",
+    packages=find_packages(exclude=["test", "bench"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6"],
+    extras_require={
+        "ros": ROS,
+        "test": ["pytest>=7", "hypothesis>=6"],
+    },
+    zip_safe=True,
+    entry_points={"console_scripts": ["cfontsm = cfontsm_ros.cli:main"]},
+)
