@@ -16,6 +16,8 @@
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>rclpy</test_depend>
+  <test_depend>sensor_msgs</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -7,6 +7,7 @@ PACKAGE = "cfontsm_ros"
 # ROS 2 Jazzy from PyPI's wheels (CPython 3.11), for machines with no ROS install.
 ROS = [
     "ros-jazzy-rclpy[fastrtps]",
+    "ros-jazzy-sensor-msgs",
 ]
 
 setup(

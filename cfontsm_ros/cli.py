@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 from .config import controller_gains
-from .control import CONTROLLERS, make_controller
+from .control import CONTROLLERS, ControlError, make_controller
 from .plant import RigidArmPlant
 from .sim import rmse, simulate
 from .trajectory import Sinusoid
@@ -17,6 +17,9 @@ from .trajectory import Sinusoid
 
 def _simulate(args) -> int:
     kinds = args.controllers.split(",") if args.controllers else list(CONTROLLERS)
+    for kind in kinds:
+        if kind not in CONTROLLERS:
+            raise ValueError(f"unknown controller '{kind}'; expected some of {','.join(CONTROLLERS)}")
     ref = Sinusoid(amplitude=[0.5, 0.4], frequency_hz=[0.25, 0.4])
     window = slice(int(round(args.duration / 2 / args.dt)), None)  # second half: steady state
     res = np.deg2rad(args.encoder_resolution_deg)
@@ -54,7 +57,11 @@ def main(argv=None) -> int:
     s.add_argument("--json", help="write the metrics to this JSON file")
     s.set_defaults(func=_simulate)
     args = p.parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except (ControlError, ValueError, KeyError, OSError) as exc:
+        print(f"cfontsm {args.command}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -1,0 +1,45 @@
+"""Package layout a ROS 2 Jazzy user expects, and a control core free of ROS."""
+
+import configparser
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_ament_python_layout():
+    assert (ROOT / "resource" / "cfontsm_ros").is_file()
+    pkg = ET.parse(ROOT / "package.xml").getroot()
+    assert pkg.get("format") == "3"
+    assert pkg.findtext("name") == "cfontsm_ros"
+    assert pkg.find("export/build_type").text == "ament_python"
+    cfg = configparser.ConfigParser()
+    cfg.read(ROOT / "setup.cfg")
+    assert cfg["develop"]["script_dir"] == "$base/lib/cfontsm_ros"
+    assert cfg["install"]["install_scripts"] == "$base/lib/cfontsm_ros"
+
+
+def test_runtime_dependencies_declared_in_both_places():
+    pkg = ET.parse(ROOT / "package.xml").getroot()
+    exec_deps = {e.text for e in pkg.findall("exec_depend")}
+    setup = (ROOT / "setup.py").read_text()
+    rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML"}
+    for rosdep, pip_name in rosdep_to_pip.items():
+        assert rosdep in exec_deps and f'"{pip_name}' in setup
+
+
+def test_control_core_imports_no_ros():
+    code = ("import sys, cfontsm_ros.control, cfontsm_ros.plant, cfontsm_ros.sim; "
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rcl_interfaces')]; "
+            "sys.exit(1 if bad else 0)")
+    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
+
+
+def test_controller_yaml_is_a_ros_parameter_file():
+    doc = yaml.safe_load((ROOT / "config" / "controller.yaml").read_text())
+    params = doc["controller"]["ros__parameters"]
+    assert params["controller_type"] in params
