@@ -53,7 +53,7 @@ def test_tde_recovers_lumped_dynamics_on_ideal_plant():
     tde = TimeDelayEstimator(1)
     tau = np.array([3.0])
     ddq = (tau - n_true) / m
-    n_hat = tde.update(np.array([m]), tau, ddq, DT, np.array([0.0]), first=True)
+    n_hat = tde.update(np.array([m]), tau, ddq, DT, TimeDelayEstimator.filter_rate(np.zeros(1)), True)
     assert n_hat[0] == pytest.approx(n_true)
 
 
@@ -62,7 +62,8 @@ def test_low_pass_divides_noise_and_lags():
     noise = rng.normal(size=20000)
     for fc in (0.0, 50.0):
         tde = TimeDelayEstimator(1)
-        out = [tde.update(np.array([1.0]), np.array([0.0]), np.array([x]), DT, np.array([fc]), k == 0)[0]
+        rate = TimeDelayEstimator.filter_rate(np.array([fc]))
+        out = [tde.update(np.ones(1), np.zeros(1), np.array([x]), DT, rate, k == 0)[0]
                for k, x in enumerate(noise)]
         # first-order filter on white noise: std ratio sqrt(alpha / (2 - alpha))
         a = 1 - np.exp(-2 * np.pi * fc * DT) if fc else 1.0

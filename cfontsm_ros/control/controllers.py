@@ -27,6 +27,7 @@ Torque law of the sliding-mode ones (ds = dde + v from the manifold, plant Mbar 
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar, Mapping
 
 import numpy as np
@@ -38,6 +39,8 @@ from .manifold import Manifold
 from .reaching_law import reaching_term
 from .tde import TimeDelayEstimator
 
+_INPUTS = ("q", "q_d", "dq_d", "ddq_d")
+_ALL_INPUTS = _INPUTS + ("dq", "tau_applied")
 TORQUE_LIMIT = positive("torque_limit", "N m", "output clamp, joint side")
 MBAR = positive("mbar", "kg m^2", "TDE inertia Mbar (diagonal), 0 < Mbar < 2 M")
 TDE_CUTOFF = non_negative("tde_cutoff_hz", "Hz", "low-pass cutoff on N_hat, 0 = off")
@@ -48,12 +51,22 @@ REACHING = (
 )
 
 
-def _vector(name: str, x, n: int) -> np.ndarray:
-    v = np.asarray(x, dtype=float)
-    if v.shape != (n,):
-        raise ValueError(f"input '{name}' must have shape ({n},), got {v.shape}")
-    if not np.isfinite(v).all():
-        raise NonFiniteInputError(name, v.tolist())
+def _vectors(names: tuple[str, ...], values: tuple, n: int) -> np.ndarray:
+    """Stack the per-joint inputs into a new (len(names), n) float array, all checked."""
+    try:
+        v = np.array(values, dtype=float)
+    except ValueError:
+        v = None
+    if v is None or v.shape != (len(names), n):
+        for name, x in zip(names, values):
+            shape = np.shape(x)
+            if shape != (n,):
+                raise ValueError(f"input '{name}' must have shape ({n},), got {shape}")
+        raise ValueError(f"inputs must be numbers, got {values!r}")
+    if not math.isfinite(v.sum()):  # one check for the usual case; overflow falls through
+        for name, row in zip(names, v):
+            if not np.isfinite(row).all():
+                raise NonFiniteInputError(name, row.tolist())
     return v
 
 
@@ -71,6 +84,7 @@ class Controller:
         # Samples closer than half a period are not differenced; a 10-period gap restarts.
         self._diff = Differentiator(self.n, min_dt=0.5 * dt, max_gap=10.0 * dt)
         self.gains = validate(self.GAINS, gains, self.n)
+        self._neg_limit = -self.gains["torque_limit"]
         self._build()
         self.reset()
 
@@ -79,8 +93,8 @@ class Controller:
 
         State is kept (see each controller); the torque changes only as the new gains imply.
         """
-        merged = validate(self.GAINS, {**self.gains, **values}, self.n)
-        self.gains = merged
+        self.gains = validate(self.GAINS, {**self.gains, **values}, self.n)
+        self._neg_limit = -self.gains["torque_limit"]
         self._apply_gains()
 
     def reset(self) -> None:
@@ -93,23 +107,22 @@ class Controller:
 
     def update(self, t: float, q, q_d, dq_d, ddq_d, *, dq=None, tau_applied=None) -> np.ndarray:
         """One control period; returns the clamped joint torque command (N m, new array)."""
-        n = self.n
-        if not np.isfinite(t):
+        if not math.isfinite(t):
             raise NonFiniteInputError("t", t)
-        q, q_d = _vector("q", q, n), _vector("q_d", q_d, n)
-        dq_d, ddq_d = _vector("dq_d", dq_d, n), _vector("ddq_d", ddq_d, n)
-        if dq is not None:
-            dq = _vector("dq", dq, n)
+        names, values = _INPUTS, (q, q_d, dq_d, ddq_d)
+        if dq is not None or tau_applied is not None:
+            names, values = _ALL_INPUTS, values + (
+                q if dq is None else dq, self._tau if tau_applied is None else tau_applied)
+        v = _vectors(names, values, self.n)
+        q, q_d, dq_d, ddq_d = v[0], v[1], v[2], v[3]
         if tau_applied is not None:
-            self._tau = _vector("tau_applied", tau_applied, n)
+            self._tau = v[5]
         accepted = self._diff.update(float(t), q)
         e = q_d - q
-        de = dq_d - (self._diff.dq if dq is None else dq)
-        with np.errstate(over="ignore", invalid="ignore"):
-            raw = self._law(e, de, ddq_d, accepted)
-        limit = self.gains["torque_limit"]
-        tau = np.clip(raw, -limit, limit)
-        if not np.isfinite(tau).all():
+        de = dq_d - (self._diff.dq if dq is None else v[4])
+        raw = self._law(e, de, ddq_d, accepted)
+        tau = np.minimum(np.maximum(raw, self._neg_limit), self.gains["torque_limit"])
+        if not math.isfinite(tau.sum()):
             raise NumericalFault(f"{self.name}: non-finite torque {raw.tolist()}; reset() needed")
         self.saturated = raw != tau
         self.signals["e"], self.signals["de"] = e, de
@@ -137,6 +150,10 @@ class _TDEController(Controller):
 
     def _build(self) -> None:
         self._tde = TimeDelayEstimator(self.n)
+        _TDEController._apply_gains(self)
+
+    def _apply_gains(self) -> None:
+        self._filter_rate = TimeDelayEstimator.filter_rate(self.gains["tde_cutoff_hz"])
 
     def _reset(self) -> None:
         self._tde.reset()
@@ -145,8 +162,7 @@ class _TDEController(Controller):
     def _estimate(self, accepted: bool) -> np.ndarray:
         d = self._diff
         if accepted and d.count == 3:
-            g = self.gains
-            self._tde.update(g["mbar"], self._tau, d.ddq, d.spacing, g["tde_cutoff_hz"],
+            self._tde.update(self.gains["mbar"], self._tau, d.ddq, d.spacing, self._filter_rate,
                              first=not self._estimated)
             self._estimated = True
         self.signals["N_hat"] = self._tde.n_hat
@@ -170,6 +186,7 @@ class _SlidingModeTDC(_TDEController):
 
     def _apply_gains(self) -> None:
         self._manifold.set_gains(**self._terms())
+        super()._apply_gains()
 
     def _reset(self) -> None:
         self._manifold.reset()

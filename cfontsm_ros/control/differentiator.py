@@ -23,37 +23,31 @@ class Differentiator:
         if not 0 < min_dt < max_gap:
             raise ValueError(f"need 0 < min_dt < max_gap, got {min_dt!r}, {max_gap!r}")
         self.n, self.min_dt, self.max_gap = n, float(min_dt), float(max_gap)
-        self._t = np.full(3, np.nan)  # accepted stamps, newest last
-        self._q = np.zeros((3, n))
-        self.dq = np.zeros(n)
-        self.ddq = np.zeros(n)
-        self.count = 0  # accepted samples since the last restart, capped at 3
-        self.spacing = 0.0  # s between the last two accepted samples
+        self.reset()
 
     def reset(self) -> None:
-        self._t[:] = np.nan
         self.dq = np.zeros(self.n)
         self.ddq = np.zeros(self.n)
-        self.count = 0
+        self.count = 0  # accepted samples since the last restart, capped at 3
+        self.spacing = 0.0  # s between the last two accepted samples
+        self._t = self._t_prev = 0.0  # stamps of the newest and the previous accepted sample
+        self._q = self.dq
 
     def update(self, t: float, q: np.ndarray) -> bool:
-        """Offer a sample; return True when it was accepted and the estimates changed."""
+        """Offer a sample (q is kept, not copied); True when accepted and estimates changed."""
         if self.count:
-            gap = t - self._t[2]
+            gap = t - self._t
             if gap < self.min_dt:
                 return False
             if gap > self.max_gap:
                 self.reset()
-        self._t[:2] = self._t[1:]
-        self._q[:2] = self._q[1:]
-        self._t[2], self._q[2] = t, q
+        if self.count:
+            spacing = t - self._t
+            v = (q - self._q) / spacing
+            if self.count >= 2:
+                # second divided difference: (v21 - v10) / ((t2 - t0) / 2)
+                self.ddq = (v - self.dq) * (2.0 / (t - self._t_prev))
+            self.dq, self.spacing = v, spacing
+        self._t_prev, self._t, self._q = self._t, t, q
         self.count = min(self.count + 1, 3)
-        if self.count >= 2:
-            t0, t1, t2 = self._t
-            self.spacing = t2 - t1
-            v21 = (self._q[2] - self._q[1]) / (t2 - t1)
-            if self.count == 3:
-                v10 = (self._q[1] - self._q[0]) / (t1 - t0)
-                self.ddq = 2.0 * (v21 - v10) / (t2 - t0)
-            self.dq = v21
         return True

@@ -27,7 +27,7 @@ from .fractional import GrunwaldLetnikov
 
 def sig(x: np.ndarray, b) -> np.ndarray:
     """``|x|^b sign(x)``, element-wise."""
-    return np.sign(x) * np.abs(x) ** b
+    return np.copysign(np.abs(x) ** b, x)
 
 
 class Manifold:
@@ -41,7 +41,7 @@ class Manifold:
         if not (self._derivative or self._integral):
             raise ValueError("a manifold needs a derivative term, an integral term or both")
         self._bank = GrunwaldLetnikov(self._orders(l1, l2), dt)
-        self._x = np.zeros(self._bank.n)
+        self._joint = np.tile(np.arange(n), self._bank.n // n)  # joint of each operator input
         self._e0 = None
         self.set_gains(a1=a1, l1=l1, b1=b1, a2=a2, l2=l2, b2=b2)
 
@@ -56,6 +56,13 @@ class Manifold:
                                  [np.asarray(a2, float)] * self._integral)
         self._b = np.concatenate([np.asarray(b1, float)] * self._derivative +
                                  [np.asarray(b2, float)] * self._integral)
+        self._set_offset()
+
+    def _set_offset(self) -> None:
+        """Caputo offset ``sig(e_0)^b1`` on the derivative inputs, zero on the integral ones."""
+        self._offset = np.zeros(self._bank.n)
+        if self._derivative and self._e0 is not None:
+            self._offset[:self.n] = sig(self._e0, self._b[:self.n])
 
     def reset(self) -> None:
         self._bank.reset()
@@ -66,11 +73,8 @@ class Manifold:
         n = self.n
         if self._e0 is None:
             self._e0 = e.copy()
-        x = self._x
-        x[:] = sig(np.tile(e, self._bank.n // n), self._b)
-        if self._derivative:
-            x[:n] -= sig(self._e0, self._b[:n])
-        y = self._a * self._bank.step(x)
+            self._set_offset()
+        y = self._a * self._bank.step(sig(e[self._joint], self._b) - self._offset)
         v = self._a * self._bank.rate
         if self._derivative and self._integral:
             return de + y[:n] + y[n:], v[:n] + v[n:]

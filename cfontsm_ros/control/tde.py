@@ -27,14 +27,21 @@ class TimeDelayEstimator:
     def reset(self) -> None:
         self.n_hat = np.zeros(self.n_hat.size)
 
+    @staticmethod
+    def filter_rate(cutoff_hz: np.ndarray) -> np.ndarray:
+        """``2 pi cutoff`` in rad/s per joint, infinite (no filter) where the cutoff is 0."""
+        return np.where(cutoff_hz > 0.0, 2.0 * np.pi * cutoff_hz, np.inf)
+
     def update(self, mbar: np.ndarray, tau_applied: np.ndarray, ddq: np.ndarray,
-               sample_dt: float, cutoff_hz: np.ndarray, first: bool) -> np.ndarray:
-        """New estimate from the last applied torque and ``ddq``; ``first`` skips the filter."""
+               sample_dt: float, rate: np.ndarray, first: bool) -> np.ndarray:
+        """New estimate from the last applied torque and ``ddq``; ``first`` skips the filter.
+
+        ``rate`` comes from :meth:`filter_rate`; the filter gain over ``sample_dt`` seconds is
+        ``1 - exp(-rate sample_dt)``.
+        """
         raw = tau_applied - mbar * ddq
         if first:
             self.n_hat = raw
         else:
-            # cutoff 0 -> alpha 1 (no filter)
-            alpha = np.where(cutoff_hz > 0.0, -np.expm1(-2.0 * np.pi * cutoff_hz * sample_dt), 1.0)
-            self.n_hat = self.n_hat + alpha * (raw - self.n_hat)
+            self.n_hat = self.n_hat - np.expm1(-rate * sample_dt) * (raw - self.n_hat)
         return self.n_hat
