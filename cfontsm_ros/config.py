@@ -10,13 +10,26 @@ import yaml
 PACKAGE = "cfontsm_ros"
 
 
+def _share_dirs():
+    try:  # a ROS install (colcon or apt): the ament index knows the share directory
+        from ament_index_python.packages import get_package_share_directory
+        yield Path(get_package_share_directory(PACKAGE))
+    except Exception:  # not installed with ROS, or no ament_index_python: look elsewhere
+        pass
+    here = Path(__file__).resolve()
+    yield Path(sys.prefix) / "share" / PACKAGE  # pip install into a venv
+    if len(here.parents) > 4:
+        yield here.parents[4] / "share" / PACKAGE  # <prefix>/lib/pythonX.Y/site-packages/pkg
+    yield here.parents[1]  # source tree, editable install
+
+
 def config_dir() -> Path:
     """The installed ``share/cfontsm_ros/config``, else the source tree's ``config/``."""
-    for base in (Path(sys.prefix) / "share" / PACKAGE, Path(__file__).resolve().parents[1]):
+    for base in _share_dirs():
         d = base / "config"
         if (d / "controller.yaml").is_file():
             return d
-    raise FileNotFoundError(f"no {PACKAGE} config directory under {sys.prefix} or the source tree")
+    raise FileNotFoundError(f"no {PACKAGE} config directory found (looked in {list(_share_dirs())})")
 
 
 def load_parameters(path: Path | str, node: str) -> dict:
