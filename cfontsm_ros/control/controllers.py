@@ -86,6 +86,7 @@ class Controller:
         self.gains = validate(self.GAINS, gains, self.n)
         self._neg_limit = -self.gains["torque_limit"]
         self._build()
+        self._apply_gains()
         self.reset()
 
     def set_gains(self, values: Mapping) -> None:
@@ -129,7 +130,7 @@ class Controller:
         self._tau = tau
         return tau.copy()
 
-    # Subclass hooks
+    # Subclass hooks: _build makes the parts once, _apply_gains configures them from gains.
     def _build(self) -> None:
         pass
 
@@ -150,7 +151,6 @@ class _TDEController(Controller):
 
     def _build(self) -> None:
         self._tde = TimeDelayEstimator(self.n)
-        _TDEController._apply_gains(self)
 
     def _apply_gains(self) -> None:
         self._filter_rate = TimeDelayEstimator.filter_rate(self.gains["tde_cutoff_hz"])
