@@ -21,8 +21,10 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
+        (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
     ],
-    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6"],
+    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6"],
     extras_require={
         "ros": ROS,
         "test": ["pytest>=7", "hypothesis>=6"],

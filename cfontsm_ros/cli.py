@@ -1,62 +1,91 @@
-"""``cfontsm``: the package's command line (offline tools; no ROS needed)."""
+"""``cfontsm``: the package's command line (offline tools; no ROS needed).
+
+    cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
+    cfontsm tune --controller NAME --scenario FILE --budget N --seed S --out FILE
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import sys
+from pathlib import Path
 
-import numpy as np
+import yaml
 
-from .config import controller_gains
-from .control import CONTROLLERS, ControlError, make_controller
-from .plant import RigidArmPlant
-from .sim import rmse, simulate
-from .trajectory import Sinusoid
+from .control import CONTROLLERS, ControlError
+from .scenario import Scenario
 
 
-def _simulate(args) -> int:
-    kinds = args.controllers.split(",") if args.controllers else list(CONTROLLERS)
+def _kinds(text):
+    if not text:
+        return None
+    kinds = text.split(",")
     for kind in kinds:
         if kind not in CONTROLLERS:
             raise ValueError(f"unknown controller '{kind}'; expected some of {','.join(CONTROLLERS)}")
-    ref = Sinusoid(amplitude=[0.5, 0.4], frequency_hz=[0.25, 0.4])
-    window = slice(int(round(args.duration / 2 / args.dt)), None)  # second half: steady state
-    res = np.deg2rad(args.encoder_resolution_deg)
-    out = {"duration_s": args.duration, "dt_s": args.dt, "plant": "rigid 2-link reference arm",
-           "metrics_window_s": [args.duration / 2, args.duration], "controllers": {}}
-    print(f"{'controller':<18} {'RMSE q1 (rad)':>14} {'RMSE q2 (rad)':>14} {'max|e| (rad)':>13}"
-          f" {'RMS tau (N m)':>14}  diverged")
-    for kind in kinds:
-        ctrl = make_controller(kind, controller_gains(kind, args.gains), 2, args.dt)
-        run = simulate(ctrl, RigidArmPlant(), ref, args.duration, args.dt, encoder_resolution=res)
-        e = run.error()[window]
-        r = rmse(e)
-        m = np.abs(e).max(axis=0) if len(e) else np.full(2, np.nan)
-        tau_rms = np.sqrt(np.mean(run.tau**2, axis=0)) if len(run.tau) else np.full(2, np.nan)
-        print(f"{kind:<18} {r[0]:>14.3e} {r[1]:>14.3e} {m.max():>13.3e} {tau_rms.max():>14.3f}"
-              f"  {run.diverged}{' (' + run.reason + ')' if run.diverged else ''}")
-        out["controllers"][kind] = {"rmse": r.tolist(), "max_abs_error": m.tolist(),
-                                    "rms_torque": tau_rms.tolist(), "diverged": run.diverged}
+    return kinds
+
+
+def _compare(args) -> int:
+    from .compare import compare
+
+    scenarios = [Scenario.load(s) for s in args.scenario]
+    result = compare(scenarios, _kinds(args.controllers), args.gains, args.out)
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=2)
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return 0
+
+
+def _tune(args) -> int:
+    from .tune import tune
+
+    _kinds(args.controller)
+    scenario = Scenario.load(args.scenario)
+    r = tune(args.controller, scenario, args.budget, args.seed, args.gains)
+    m = r["metrics"]
+    command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
+    header = [
+        f"# Gains of the {args.controller} controller (ROS 2 parameter file; --params-file).",
+        f"# Made by: {command}",
+        f"# Tuned on scenario '{scenario.name}' with seed {args.seed} and {r['runs']} runs: objective"
+        f" {r['start_score']:.4g} at the start gains -> {r['score']:.4g};",
+        f"# RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
+        f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
+    ]
+    gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
+    body = {"controller": {"ros__parameters": {args.controller: gains}}}
+    Path(args.out).write_text("\n".join(header) + "\n"
+                              + yaml.safe_dump(body, sort_keys=False, default_flow_style=None))
+    print(f"{args.controller}: objective {r['start_score']:.4g} -> {r['score']:.4g}; wrote {args.out}")
     return 0
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="cfontsm", description=__doc__)
+    p = argparse.ArgumentParser(prog="cfontsm", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
-    s = sub.add_parser("simulate", help="offline closed loop of the controllers on the rigid arm")
-    s.add_argument("--controllers", help=f"comma-separated subset of {','.join(CONTROLLERS)}")
-    s.add_argument("--duration", type=float, default=10.0, help="s (default 10)")
-    s.add_argument("--dt", type=float, default=1e-3, help="control period, s (default 0.001)")
-    s.add_argument("--encoder-resolution-deg", type=float, default=0.009,
-                   help="encoder quantisation step in degrees, 0 = ideal (default 0.009)")
-    s.add_argument("--gains", help="controller.yaml to take the gains from (default: shipped)")
-    s.add_argument("--json", help="write the metrics to this JSON file")
-    s.set_defaults(func=_simulate)
+    c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
+    c.add_argument("--scenario", action="append", required=True,
+                   help="scenario YAML, or the name of a shipped one (repeat for more)")
+    c.add_argument("--controllers", help=f"comma-separated subset of {','.join(CONTROLLERS)}")
+    c.add_argument("--gains", action="append", default=[],
+                   help="parameter file with gains over the shipped ones (repeatable)")
+    c.add_argument("--out", help="directory for CSV time series and PNG plots")
+    c.add_argument("--json", help="write the metrics to this JSON file")
+    c.set_defaults(func=_compare)
+    t = sub.add_parser("tune", help="search one controller's gains (same method for all)")
+    t.add_argument("--controller", required=True, choices=list(CONTROLLERS))
+    t.add_argument("--scenario", required=True, help="scenario YAML or shipped name")
+    t.add_argument("--budget", type=int, default=120, help="closed-loop runs (default 120)")
+    t.add_argument("--seed", type=int, default=1)
+    t.add_argument("--gains", action="append", default=[], help="start from these gains")
+    t.add_argument("--out", required=True, help="gains YAML to write")
+    t.set_defaults(func=_tune)
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
+    args.argv = argv
     try:
         return args.func(args)
     except (ControlError, ValueError, KeyError, OSError) as exc:

@@ -41,9 +41,12 @@ def load_parameters(path: Path | str, node: str) -> dict:
     return params
 
 
-def controller_gains(kind: str, path: Path | str | None = None) -> dict:
-    """Gains of controller ``kind`` from ``controller.yaml`` (the shipped one by default)."""
-    params = load_parameters(path or config_dir() / "controller.yaml", "controller")
-    if kind not in params:
-        raise KeyError(f"no gains for controller '{kind}' in {path or 'the shipped controller.yaml'}")
-    return params[kind]
+def controller_gains(kind: str, files=()) -> dict:
+    """Gains of controller ``kind``: the shipped ``config/gains/<kind>.yaml``, then each of
+    ``files`` (parameter files; those without a block for ``kind`` are skipped) on top."""
+    gains = dict(load_parameters(config_dir() / "gains" / f"{kind}.yaml", "controller").get(kind, {}))
+    if not gains:
+        raise KeyError(f"no shipped gains for controller '{kind}'")
+    for f in files:
+        gains.update(load_parameters(f, "controller").get(kind, {}))
+    return gains

@@ -1,26 +1,31 @@
 """Offline closed loop: controller + plant model + reference, sampled every dt, no ROS.
 
-The controller sees the plant's position at each tick (optionally quantised like an
-encoder) and its torque is held over the next period. A run that raises a control error or
-leaves finite numbers stops there and is reported as diverged with the part before it.
+Per period: the encoder measures the plant's joint angles, the controller computes a torque
+from them and the reference, the actuator applies it (limit, delay or lag), and the plant
+advances dt with it held. A run whose controller raises a control error (a non-finite
+measurement included), whose plant overflows, or whose error exceeds ``divergence_limit``
+(checked every 10 periods) stops there and is reported as diverged, with everything logged before.
 """
 
 from __future__ import annotations
 
+import sys
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
-from .control import Controller, ControlError
+from .control import ControlError, Controller
 
 
 @dataclass
 class Run:
-    t: np.ndarray      # s, (K,)
-    q: np.ndarray      # rad, (K, n), measured
-    q_d: np.ndarray    # rad, (K, n)
-    tau: np.ndarray    # N m, (K, n), command applied over [t_k, t_k + dt)
-    s: np.ndarray      # sliding variable, (K, n) (zeros for controllers without one)
+    t: np.ndarray          # s, (K,)
+    q: np.ndarray          # rad, (K, n), true joint angles at t
+    q_d: np.ndarray        # rad, (K, n)
+    tau: np.ndarray        # N m, (K, n), controller output held over [t, t + dt)
+    s: np.ndarray          # sliding variable (zeros for controllers without one), (K, n)
+    saturated: np.ndarray  # bool, (K, n), controller output at its torque limit
     diverged: bool
     reason: str = ""
 
@@ -28,41 +33,52 @@ class Run:
         return self.q_d - self.q
 
 
-def simulate(controller: Controller, plant, reference, duration: float, dt: float,
-             encoder_resolution: float = 0.0, divergence_limit: float = 10.0) -> Run:
-    """Run ``duration`` s; stop early when |e| exceeds ``divergence_limit`` rad."""
+def simulate(controller: Controller, plant, reference, duration: float, dt: float, *,
+             encoder=None, actuator=None, divergence_limit: float = 10.0,
+             label: str = "") -> Run:
+    """Run ``duration`` s from the plant's current state; the controller is reset first.
+
+    ``plant`` has ``q`` and ``step(tau, dt)``; ``encoder`` (``measure(q, dt)``) and
+    ``actuator`` (``apply(tau, dt)``) are optional. A ``label`` prints progress on stderr.
+    """
     k_max = int(round(duration / dt))
     n = controller.n
     t = np.arange(k_max) * dt
-    q_log, qd_log = np.zeros((k_max, n)), np.zeros((k_max, n))
-    tau_log, s_log = np.zeros((k_max, n)), np.zeros((k_max, n))
+    qd_all, dqd_all, ddqd_all = reference.sample(t)
+    q_log, tau_log, s_log = np.zeros((k_max, n)), np.zeros((k_max, n)), np.zeros((k_max, n))
+    sat_log = np.zeros((k_max, n), dtype=bool)
+    has_s = "s" in controller.signals
     controller.reset()
-    plant.reset()
-    reason = ""
-    k = 0
-    for k in range(k_max):
+    reason, k, report = "", 0, time.monotonic() + 5.0
+    refs = zip(qd_all, dqd_all, ddqd_all)
+    for k, (q_d, dq_d, ddq_d) in enumerate(refs):
         q = plant.q
-        if encoder_resolution > 0:
-            q = np.round(q / encoder_resolution) * encoder_resolution
-        q_d, dq_d, ddq_d = reference.sample(t[k])
-        try:
-            tau = controller.update(t[k], q, q_d, dq_d, ddq_d)
-        except ControlError as exc:
-            reason = str(exc)
+        if k % 10 == 0 and not np.max(np.abs(q_d - q)) < divergence_limit:  # NaN fails too
+            reason = f"tracking error over {divergence_limit} rad or non-finite state at t = {t[k]:.3f} s"
             break
-        q_log[k], qd_log[k], tau_log[k] = q, q_d, tau
-        if "s" in controller.signals:
+        q_meas = encoder.measure(q, dt) if encoder is not None else q
+        try:
+            tau = controller.update(t[k], q_meas, q_d, dq_d, ddq_d)
+        except ControlError as exc:
+            reason = f"{type(exc).__name__} at t = {t[k]:.3f} s: {exc}"
+            break
+        q_log[k], tau_log[k], sat_log[k] = q, tau, controller.saturated
+        if has_s:
             s_log[k] = controller.signals["s"]
-        plant.step(tau, dt)
-        if not (np.all(np.isfinite(plant.q)) and np.max(np.abs(q_d - q)) < divergence_limit):
-            reason = f"tracking error over {divergence_limit} rad or non-finite state"
+        try:
+            plant.step(actuator.apply(tau, dt) if actuator is not None else tau, dt)
+        except (ArithmeticError, ValueError) as exc:  # math on an overflowed state
+            reason = f"plant state non-finite at t = {t[k]:.3f} s ({exc})"
             k += 1
             break
+        if label and k % 1000 == 0 and time.monotonic() > report:
+            print(f"  {label}: {t[k]:.1f} / {duration:.1f} s", file=sys.stderr, flush=True)
+            report = time.monotonic() + 5.0
     else:
         k = k_max
-    return Run(t[:k], q_log[:k], qd_log[:k], tau_log[:k], s_log[:k], bool(reason), reason)
+    return Run(t[:k], q_log[:k], qd_all[:k], tau_log[:k], s_log[:k], sat_log[:k], bool(reason), reason)
 
 
 def rmse(err: np.ndarray) -> np.ndarray:
-    """Root mean square per joint over the rows of ``err``."""
+    """Root mean square per joint over the rows of ``err`` (NaN when there are none)."""
     return np.sqrt(np.mean(err**2, axis=0)) if len(err) else np.full(err.shape[1], np.nan)

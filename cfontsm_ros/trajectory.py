@@ -1,21 +1,93 @@
-"""Reference trajectories: ``sample(t) -> (q_d, dq_d, ddq_d)`` in rad, rad/s, rad/s^2."""
+"""Reference trajectories with continuous acceleration.
+
+``sample(t) -> (q_d, dq_d, ddq_d)`` in rad, rad/s, rad/s^2; ``t`` a scalar (arrays of shape
+(n,)) or an array of K times (arrays of shape (K, n)).
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 
-class Sinusoid:
-    """``q_d = offset + amplitude sin(2 pi f t + phase)`` per joint."""
+class Sinusoids:
+    """``q_d = offset + sum_i A_i sin(2 pi f_i t + phi_i)``, per joint."""
 
-    def __init__(self, amplitude, frequency_hz, phase=0.0, offset=0.0):
-        self.amplitude = np.asarray(amplitude, float)
-        self.w = 2.0 * np.pi * np.asarray(frequency_hz, float)
-        self.phase = np.broadcast_to(np.asarray(phase, float), self.amplitude.shape)
-        self.offset = np.broadcast_to(np.asarray(offset, float), self.amplitude.shape)
+    def __init__(self, components, offset=0.0, n: int = 2):
+        self.offset = np.broadcast_to(np.asarray(offset, float), (n,))
+        self._c = [(np.broadcast_to(np.asarray(c["amplitude"], float), (n,)),
+                    2 * np.pi * np.broadcast_to(np.asarray(c["frequency_hz"], float), (n,)),
+                    np.broadcast_to(np.asarray(c.get("phase", 0.0), float), (n,)))
+                   for c in components]
 
-    def sample(self, t: float):
-        arg = self.w * t + self.phase
-        s, c = np.sin(arg), np.cos(arg)
-        a = self.amplitude
-        return self.offset + a * s, a * self.w * c, -a * self.w**2 * s
+    def sample(self, t):
+        t = np.asarray(t, float)[..., None]
+        q, dq, ddq = self.offset + 0.0 * t, 0.0 * t, 0.0 * t
+        for a, w, phase in self._c:
+            arg = w * t + phase
+            s, c = np.sin(arg), np.cos(arg)
+            q, dq, ddq = q + a * s, dq + a * w * c, ddq - a * w**2 * s
+        return q, dq, ddq
+
+
+def Sinusoid(amplitude, frequency_hz, phase=0.0, offset=0.0):
+    """One sinusoid per joint."""
+    a = np.asarray(amplitude, float)
+    return Sinusoids([dict(amplitude=a, frequency_hz=frequency_hz, phase=phase)], offset, a.size)
+
+
+class MinimumJerk:
+    """Point to point through ``waypoints`` (rad, one row per point), each move taking
+    ``move_s`` seconds on the minimum-jerk profile ``10 u^3 - 15 u^4 + 6 u^5`` (rest to rest),
+    followed by ``dwell_s`` at rest; holds the last point."""
+
+    def __init__(self, waypoints, move_s: float, dwell_s: float = 0.0):
+        self.points = np.asarray(waypoints, float)
+        if self.points.ndim != 2 or len(self.points) < 2:
+            raise ValueError("min_jerk needs at least two waypoints, each one value per joint")
+        if not move_s > 0 or dwell_s < 0:
+            raise ValueError(f"min_jerk needs move_s > 0 and dwell_s >= 0, got {move_s}, {dwell_s}")
+        self.move_s, self.dwell_s = float(move_s), float(dwell_s)
+
+    def sample(self, t):
+        t = np.asarray(t, float)[..., None]
+        period = self.move_s + self.dwell_s
+        seg = np.clip(np.floor(t / period).astype(int), 0, len(self.points) - 2)
+        u = np.clip((t - seg * period) / self.move_s, 0.0, 1.0)
+        u = np.where(t >= (len(self.points) - 1) * period, 1.0, u)
+        p0, d = self.points[seg[..., 0]], np.diff(self.points, axis=0)[seg[..., 0]]
+        s = u**3 * (10 - 15 * u + 6 * u**2)
+        ds = 30 * u**2 * (1 - u) ** 2 / self.move_s
+        dds = 60 * u * (1 - u) * (1 - 2 * u) / self.move_s**2
+        return p0 + d * s, d * ds, d * dds
+
+
+class CsvTrajectory:
+    """Positions from a CSV file of columns ``t, q1, q2, ...`` (s, rad; a header line is
+    allowed), through a cubic spline with zero velocity at both ends; holds the ends."""
+
+    def __init__(self, path):
+        data = np.loadtxt(Path(path), delimiter=",", comments="#", ndmin=2,
+                          skiprows=_header_lines(path))
+        if data.shape[0] < 2 or data.shape[1] < 2 or np.any(np.diff(data[:, 0]) <= 0):
+            raise ValueError(f"{path}: need >= 2 rows of t, q1, ..., with increasing t")
+        self.t0, self.t1 = data[0, 0], data[-1, 0]
+        self._spline = CubicSpline(data[:, 0], data[:, 1:], bc_type="clamped")
+
+    def sample(self, t):
+        tt = np.clip(np.asarray(t, float), self.t0, self.t1)
+        inside = ((np.asarray(t) >= self.t0) & (np.asarray(t) <= self.t1))[..., None]
+        q = self._spline(tt)
+        return q, self._spline(tt, 1) * inside, self._spline(tt, 2) * inside
+
+
+def _header_lines(path) -> int:
+    first = Path(path).read_text().lstrip().split("\n", 1)[0]
+    try:
+        [float(x) for x in first.split(",")]
+        return 0
+    except ValueError:
+        return 1
+

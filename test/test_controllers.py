@@ -9,7 +9,7 @@ from cfontsm_ros.config import controller_gains
 from cfontsm_ros.control import (CONTROLLERS, ControlError, NonFiniteInputError, ParameterError,
                                  make_controller)
 from cfontsm_ros.control.reaching_law import discrete_band, settling_time_bound
-from cfontsm_ros.plant import RigidArmPlant
+from cfontsm_ros.plant import Encoder, RigidArmPlant
 from cfontsm_ros.sim import rmse, simulate
 from cfontsm_ros.trajectory import Sinusoid
 
@@ -29,7 +29,7 @@ def feed(ctrl, steps, q=lambda k: [0.01 * k * DT, 0.0]):
 @pytest.mark.parametrize("kind", KINDS)
 def test_tracks_sinusoid_on_rigid_arm(kind):
     ref = Sinusoid([0.5, 0.4], [0.25, 0.4])
-    run = simulate(build(kind), RigidArmPlant(), ref, 4.0, DT, encoder_resolution=np.deg2rad(0.009))
+    run = simulate(build(kind), RigidArmPlant(), ref, 4.0, DT, encoder=Encoder(2, np.deg2rad(0.009)))
     assert not run.diverged, run.reason
     err = rmse(run.error()[2000:])
     bound = 0.02 if kind == "pid" else 2e-3  # rad; the reference swings 0.5 rad
@@ -134,9 +134,10 @@ def test_never_returns_non_finite_or_unclamped_torque(kind, samples):
 def test_reaching_phase_within_lemma2_bound(kind):
     """Double integrator, Mbar = M (TDE near exact): |s| reaches the band within Lemma 2."""
     m, k1, k2, gamma = 0.05, 20.0, 10.0, 0.5
-    gains = controller_gains(kind)
-    gains.update(mbar=m, k1=k1, k2=k2, gamma=gamma, tde_cutoff_hz=0.0, torque_limit=1e6)
-    ctrl = make_controller(kind, {g: np.atleast_1d(v)[:1] for g, v in gains.items()}, 1, DT)
+    manifold = {"cfontsm": dict(a1=1.0, lambda1=0.3, b1=0.8, a2=2.0, lambda2=0.7, b2=0.8)}.get(
+        kind, {"a": 2.0, "lambda": 0.5, "b": 0.8})
+    gains = dict(manifold, mbar=m, k1=k1, k2=k2, gamma=gamma, tde_cutoff_hz=0.0, torque_limit=1e6)
+    ctrl = make_controller(kind, gains, 1, DT)
     q, dq = 0.0, 2.0  # reference at rest at 0: s0 = -2 rad/s
     band = 10 * discrete_band(k2, gamma, DT)
     s_log = []

@@ -27,7 +27,8 @@ def test_runtime_dependencies_declared_in_both_places():
     pkg = ET.parse(ROOT / "package.xml").getroot()
     exec_deps = {e.text for e in pkg.findall("exec_depend")}
     setup = (ROOT / "setup.py").read_text()
-    rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML"}
+    rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML",
+                     "python3-matplotlib": "matplotlib"}
     for rosdep, pip_name in rosdep_to_pip.items():
         assert rosdep in exec_deps and f'"{pip_name}' in setup
 
@@ -39,7 +40,11 @@ def test_control_core_imports_no_ros():
     assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
 
 
-def test_controller_yaml_is_a_ros_parameter_file():
+def test_config_files_are_ros_parameter_files():
+    from cfontsm_ros.control import CONTROLLERS
+
     doc = yaml.safe_load((ROOT / "config" / "controller.yaml").read_text())
-    params = doc["controller"]["ros__parameters"]
-    assert params["controller_type"] in params
+    assert doc["controller"]["ros__parameters"]["controller_type"] in CONTROLLERS
+    for kind in CONTROLLERS:
+        gains = yaml.safe_load((ROOT / "config" / "gains" / f"{kind}.yaml").read_text())
+        assert set(gains["controller"]["ros__parameters"]) == {kind}

@@ -125,9 +125,11 @@ class GrunwaldLetnikov:
         self.set_orders(orders)
         self.rate = np.zeros(self.n)
 
-    def set_orders(self, orders) -> None:
-        """Change the orders; the history is kept, so the next output uses the whole past."""
+    def set_orders(self, orders, scale=1.0) -> None:
+        """Change the orders (and an output gain per signal, default 1); the history is kept,
+        so the next output uses the whole past."""
         orders = np.broadcast_to(np.asarray(orders, dtype=float), (self.n,)).copy()
+        scale = np.broadcast_to(np.asarray(scale, dtype=float), (self.n,))
         for a in orders:
             if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
                 raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
@@ -147,8 +149,8 @@ class GrunwaldLetnikov:
             coef[i, 1, 1:nw + 1] = dw[::-1]
             coef[i, 1, 0] = cw.sum() - w[-1]
             coef[i, 1, nw + 1:] = cw * (r - 1.0)
-            coef[i, 0] *= self.dt ** -a
-            coef[i, 1] *= self.dt ** (-a - 1.0)
+            coef[i, 0] *= scale[i] * self.dt ** -a
+            coef[i, 1] *= scale[i] * self.dt ** (-a - 1.0)
         self._coef = coef
 
     def reset(self) -> None:
@@ -158,6 +160,12 @@ class GrunwaldLetnikov:
 
     def step(self, x) -> np.ndarray:
         """Take one sample per signal (shape (n,)); return the operator's output (new array)."""
+        out = self.step_with_rate(x)
+        self.rate = out[:, 1]
+        return out[:, 0]
+
+    def step_with_rate(self, x) -> np.ndarray:
+        """As :meth:`step`, returning shape (n, 2): the output and its rate per signal."""
         st, nw = self._state, self.window
         st[:, :nw] = st[:, 1:nw + 1]  # oldest sample moves to the x_out slot
         st[:, nw] = x
@@ -165,8 +173,7 @@ class GrunwaldLetnikov:
         z = st[:, nw + 1:]
         z *= self._r
         z += st[:, :1]
-        self.rate = out[:, 1, 0]
-        return out[:, 0, 0]
+        return out[:, :, 0]
 
 
 def _check_order(order):

@@ -51,9 +51,9 @@ class Manifold:
 
     def set_gains(self, *, a1=None, l1=None, b1=None, a2=None, l2=None, b2=None) -> None:
         """Set all gains of the terms this manifold has (arrays of n); the memory is kept."""
-        self._bank.set_orders(self._orders(l1, l2))
-        self._a = np.concatenate([np.asarray(a1, float)] * self._derivative +
-                                 [np.asarray(a2, float)] * self._integral)
+        a = np.concatenate([np.asarray(a1, float)] * self._derivative +
+                           [np.asarray(a2, float)] * self._integral)
+        self._bank.set_orders(self._orders(l1, l2), scale=a)
         self._b = np.concatenate([np.asarray(b1, float)] * self._derivative +
                                  [np.asarray(b2, float)] * self._integral)
         self._set_offset()
@@ -74,8 +74,7 @@ class Manifold:
         if self._e0 is None:
             self._e0 = e.copy()
             self._set_offset()
-        y = self._a * self._bank.step(sig(e[self._joint], self._b) - self._offset)
-        v = self._a * self._bank.rate
+        out = self._bank.step_with_rate(sig(e[self._joint], self._b) - self._offset)
         if self._derivative and self._integral:
-            return de + y[:n] + y[n:], v[:n] + v[n:]
-        return de + y, v
+            out = out[:n] + out[n:]
+        return de + out[:, 0], out[:, 1]

@@ -23,6 +23,7 @@ class TimeDelayEstimator:
 
     def __init__(self, n: int):
         self.n_hat = np.zeros(n)
+        self._gain_for = (None, None)  # (rate, sample_dt) the cached filter gain is for
 
     def reset(self) -> None:
         self.n_hat = np.zeros(self.n_hat.size)
@@ -43,5 +44,9 @@ class TimeDelayEstimator:
         if first:
             self.n_hat = raw
         else:
-            self.n_hat = self.n_hat - np.expm1(-rate * sample_dt) * (raw - self.n_hat)
+            r, dt = self._gain_for
+            if r is not rate or abs(sample_dt - dt) > 1e-9:  # stamps usually come evenly
+                self._gain = -np.expm1(-rate * sample_dt)
+                self._gain_for = (rate, sample_dt)
+            self.n_hat = self.n_hat + self._gain * (raw - self.n_hat)
         return self.n_hat

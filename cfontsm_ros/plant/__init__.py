@@ -1,6 +1,11 @@
-"""Plant models (no ROS): the 2-link arm's link dynamics and simulators built on it."""
+"""Plant models (no ROS): link dynamics, the cable-driven arm, actuator, encoders, disturbance."""
 
+from .actuator import Actuator
 from .arm import TwoLinkArm
+from .cable import CableDrivenArm, CableParameters
+from .disturbance import Disturbance
 from .rigid import RigidArmPlant
+from .sensors import Encoder
 
-__all__ = ["TwoLinkArm", "RigidArmPlant"]
+__all__ = ["Actuator", "TwoLinkArm", "CableDrivenArm", "CableParameters", "Disturbance",
+           "RigidArmPlant", "Encoder"]

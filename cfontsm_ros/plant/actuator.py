@@ -1,0 +1,39 @@
+"""Actuator between the command and the plant: torque limit, then an optional delay or lag."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+MODES = ("none", "delay", "lag")
+
+
+class Actuator:
+    """``apply(tau_cmd, dt) -> tau_m`` (N m, joint side).
+
+    ``mode``: ``none`` (the clamped command), ``delay`` (the clamped command of one period
+    earlier) or ``lag`` (first-order lag of time constant ``lag_s`` seconds).
+    """
+
+    def __init__(self, limit, mode: str = "none", lag_s: float = 0.0):
+        if mode not in MODES:
+            raise ValueError(f"actuator mode must be one of {MODES}, got {mode!r}")
+        if mode == "lag" and not lag_s > 0:
+            raise ValueError(f"actuator lag_s must be > 0 s for mode 'lag', got {lag_s!r}")
+        self.limit = np.asarray(limit, float)
+        self._neg_limit = -self.limit
+        self.mode, self.lag_s = mode, float(lag_s)
+        self.reset()
+
+    def reset(self) -> None:
+        self._held = np.zeros_like(self.limit)
+
+    def apply(self, tau_cmd, dt: float) -> np.ndarray:
+        tau = np.minimum(np.maximum(tau_cmd, self._neg_limit), self.limit)
+        if self.mode == "delay":
+            tau, self._held = self._held, tau
+        elif self.mode == "lag":
+            self._held = self._held + (1.0 - math.exp(-dt / self.lag_s)) * (tau - self._held)
+            tau = self._held
+        return tau

@@ -1,0 +1,114 @@
+"""Fair gain search: the same optimiser, objective and budget for every controller.
+
+Gains are searched in a unit cube (log scale for gains, linear for orders and exponents;
+inertia-like gains per joint, the others shared by both joints). The budget is a number of
+closed-loop runs of the scenario: the start point (the centre of the box, or the gains of
+``gain_files`` when given), then a scrambled Sobol design over the whole box for half the
+budget, then Nelder–Mead from the best point for the rest. Command and seed fix the result. The
+objective is ``mean RMSE (rad) + 1e-5 mean chattering (N m) + 0.1 saturated fraction`` and
+10 more for a diverged run. Non-searched gains (``tde_cutoff_hz``, ``torque_limit``) stay.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.stats import qmc
+
+from .compare import run_one
+from .config import controller_gains
+from .scenario import Scenario
+
+# name: (low, high, log scale, one value per joint)
+_TDE = {"mbar": (0.005, 0.3, True, True)}
+_REACH = {"k1": (1.0, 300.0, True, False), "k2": (0.1, 300.0, True, False),
+          "gamma": (0.05, 0.95, False, False)}
+_FRAC = (0.05, 0.95, False, False)
+SEARCH = {
+    "cfontsm": {**_TDE, "a1": (0.05, 100.0, True, False), "lambda1": _FRAC, "b1": _FRAC,
+                "a2": (0.05, 100.0, True, False), "lambda2": _FRAC, "b2": _FRAC, **_REACH},
+    "fontsm_integral": {**_TDE, "a": (0.05, 100.0, True, False), "lambda": _FRAC, "b": _FRAC, **_REACH},
+    "fontsm_derivative": {**_TDE, "a": (0.05, 100.0, True, False), "lambda": _FRAC, "b": _FRAC, **_REACH},
+    "tdc_pd": {**_TDE, "kp": (10.0, 1e4, True, False), "kd": (1.0, 300.0, True, False)},
+    "pid": {"kp": (1.0, 3000.0, True, True), "ki": (0.1, 1e4, True, True),
+            "kd": (0.01, 100.0, True, True), "i_clamp": (0.1, 20.0, True, False)},
+}
+
+
+def objective(m: dict, window_s: float) -> float:
+    score = float(np.mean(m["rmse"]) + 1e-5 * np.mean(m["chattering"])
+                  + 0.1 * np.mean(m["time_saturated"]) / window_s)
+    return score + 10.0 if m["diverged"] or not np.isfinite(score) else score
+
+
+class _Space:
+    """Map between gains and the unit cube."""
+
+    def __init__(self, kind: str, n: int = 2):
+        self.rows = [(name, lo, hi, log, j if per else None)
+                     for name, (lo, hi, log, per) in SEARCH[kind].items()
+                     for j in (range(n) if per else [None])]
+        self.n = n
+
+    def to_gains(self, u: np.ndarray, base: dict) -> dict:
+        g = {k: np.array(np.broadcast_to(np.asarray(v, float), (self.n,))) for k, v in base.items()}
+        for (name, lo, hi, log, j), x in zip(self.rows, np.clip(u, 0.0, 1.0)):
+            val = lo * (hi / lo) ** x if log else lo + (hi - lo) * x
+            if j is None:
+                g[name][:] = val
+            else:
+                g[name][j] = val
+        return {k: [float(x) for x in v] for k, v in g.items()}
+
+    def from_gains(self, gains: dict) -> np.ndarray:
+        u = []
+        for name, lo, hi, log, j in self.rows:
+            v = np.broadcast_to(np.asarray(gains[name], float), (self.n,))
+            v = float(v[j] if j is not None else np.mean(v))
+            u.append(np.log(v / lo) / np.log(hi / lo) if log else (v - lo) / (hi - lo))
+        return np.clip(np.array(u), 0.0, 1.0)
+
+
+def tune(kind: str, scenario: Scenario, budget: int, seed: int, gain_files=()) -> dict:
+    """Search ``kind``'s gains on ``scenario`` with ``budget`` runs; return the best found."""
+    if budget < 4:
+        raise ValueError(f"budget must be at least 4 runs, got {budget}")
+    space = _Space(kind)
+    base = controller_gains(kind, gain_files)
+    window = scenario.metrics_window[1] - scenario.metrics_window[0]
+    history = []
+
+    def evaluate(u):
+        if len(history) >= budget:
+            return min(h[0] for h in history)  # budget spent: no more runs
+        gains = space.to_gains(u, base)
+        m = run_one(scenario, kind, gains=gains)[1]
+        score = objective(m, window)
+        history.append((score, gains, m))
+        best = min(h[0] for h in history)
+        print(f"  {kind} run {len(history)}/{budget}: {score:.4g} (best {best:.4g})",
+              file=sys.stderr, flush=True)
+        return score
+
+    evaluate(space.from_gains(base) if gain_files else np.full(len(space.rows), 0.5))
+    sobol = qmc.Sobol(len(space.rows), scramble=True, seed=seed)
+    for u in sobol.random(budget // 2 - 1):
+        evaluate(u)
+    best_u = None
+    best_score = min(h[0] for h in history)
+    for (score, gains, _m) in history:
+        if score == best_score:
+            best_u = space.from_gains(gains)
+            break
+    remaining = budget - len(history)
+    if remaining > 0:
+        simplex = [best_u] + [np.clip(best_u + 0.1 * e * (1 - 2 * (best_u[i] > 0.9)), 0, 1)
+                              for i, e in enumerate(np.eye(len(best_u)))]
+        minimize(evaluate, best_u, method="Nelder-Mead", bounds=[(0, 1)] * len(best_u),
+                 options={"maxfev": remaining, "initial_simplex": np.array(simplex),
+                          "xatol": 1e-4, "fatol": 1e-9})
+    score, gains, m = min(history, key=lambda h: h[0])
+    return {"kind": kind, "score": score, "gains": gains, "metrics": m, "runs": len(history),
+            "start_score": history[0][0]}

@@ -1,0 +1,12 @@
+name: payload
+description: nominal with 0.5 kg at the tip of link 2 (unknown to the controllers)
+duration: 20.0
+dt: 0.001
+metrics_window: [10.0, 20.0]
+plant: {payload: 0.5, torque_limit: [20.0, 10.0]}
+disturbance:
+  sinusoids: [{amplitude: [0.3, 0.1], frequency_hz: 0.7}]
+reference:
+  type: sinusoids
+  components: [{amplitude: [0.5, 0.4], frequency_hz: [0.25, 0.4]}]
+sensors: {encoder_resolution_deg: 0.009}

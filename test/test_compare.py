@@ -1,0 +1,115 @@
+"""Scenarios, trajectories, metrics, the comparison and the tuner, run as users would."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from cfontsm_ros.compare import run_one
+from cfontsm_ros.config import config_dir
+from cfontsm_ros.scenario import Scenario
+from cfontsm_ros.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
+
+SHIPPED = sorted(p.stem for p in (config_dir() / "scenarios").glob("*.yaml"))
+
+
+def test_required_scenarios_are_shipped():
+    assert {"nominal", "payload", "soft_cable", "disturbance_steps", "noisy_encoders",
+            "fast_trajectory"} <= set(SHIPPED)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_scenarios_load(name):
+    sc = Scenario.load(name)
+    assert sc.duration > 0 and sc.metrics_window[1] <= sc.duration
+
+
+def test_unknown_scenario_key_is_an_error(tmp_path):
+    f = tmp_path / "bad.yaml"
+    f.write_text("name: bad\nduration: 1.0\nplant: {stiffnes_scale: 0.5}\n")
+    with pytest.raises(ValueError, match="stiffnes_scale"):
+        Scenario.load(f)
+
+
+@pytest.mark.parametrize("traj", [
+    Sinusoids([{"amplitude": [0.5, 0.3], "frequency_hz": [0.5, 1.0]}], offset=[0.1, 0.0]),
+    MinimumJerk([[0, 0], [0.5, -0.3], [0.2, 0.2]], move_s=0.7, dwell_s=0.2),
+])
+def test_trajectory_derivatives_consistent(traj):
+    t = np.arange(0, 2.0, 1e-4)
+    q, dq, ddq = traj.sample(t)
+    np.testing.assert_allclose(np.gradient(q, t, axis=0)[5:-5], dq[5:-5], atol=2e-3)
+    np.testing.assert_allclose(np.gradient(dq, t, axis=0)[5:-5], ddq[5:-5], atol=0.1)
+    q1, dq1, ddq1 = traj.sample(0.3)
+    assert q1.shape == (2,)
+
+
+def test_csv_reference(tmp_path):
+    f = tmp_path / "ref.csv"
+    f.write_text("t,q1,q2\n0,0,0\n1,0.4,-0.2\n2,0.0,0.1\n")
+    traj = CsvTrajectory(f)
+    q, dq, ddq = traj.sample(np.array([0.0, 1.0, 3.0]))
+    np.testing.assert_allclose(q, [[0, 0], [0.4, -0.2], [0.0, 0.1]], atol=1e-12)
+    np.testing.assert_allclose(dq[[0, 2]], 0.0, atol=1e-12)
+    sc_file = tmp_path / "sc.yaml"
+    sc_file.write_text("name: csv\nduration: 2.0\nmetrics_window: [0.0, 2.0]\n"
+                       "reference: {type: csv, file: ref.csv}\n")
+    run, m = run_one(Scenario.load(sc_file), "tdc_pd")
+    assert not m["diverged"] and max(m["rmse"]) < 0.05
+
+
+def test_diverging_run_is_reported_not_raised(tmp_path):
+    sc = Scenario.load("nominal")
+    sc.duration, sc.metrics_window = 3.0, (1.0, 3.0)
+    sc.plant["torque_limit"] = [1e6, 1e6]  # nothing to stop it
+    run, m = run_one(sc, "tdc_pd", gains={"mbar": [3.0, 3.0]})  # Mbar far over 2 M: unstable
+    assert m["diverged"] is True and run.reason
+    assert len(run.t) < 3000 and all(np.isfinite(m["rmse"]))
+
+
+def test_compare_command_json_csv_plots(tmp_path):
+    sc = tmp_path / "short.yaml"
+    doc = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
+    doc.update(name="short", duration=2.0, metrics_window=[1.0, 2.0])
+    sc.write_text(yaml.safe_dump(doc))
+    out, js = tmp_path / "out", tmp_path / "r.json"
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "compare", "--scenario", str(sc),
+                        "--controllers", "cfontsm,pid", "--out", str(out), "--json", str(js)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert "RMSE q1" in p.stdout and "[2/2]" in p.stderr
+    doc = json.loads(js.read_text())
+    for kind in ("cfontsm", "pid"):
+        c = doc["scenarios"]["short"]["controllers"][kind]
+        assert len(c["rmse"]) == 2 and len(c["max_abs_error"]) == 2 and c["diverged"] is False
+        assert (out / "short" / f"{kind}.csv").stat().st_size > 1000
+    for png in ("tracking", "errors", "torques"):
+        assert (out / "short" / f"{png}.png").read_bytes()[:4] == b"\x89PNG"
+    assert (out / "rmse.png").exists()
+
+
+def test_unknown_controller_is_an_error():
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "compare", "--scenario", "nominal",
+                        "--controllers", "lqr"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "unknown controller 'lqr'" in p.stderr
+
+
+def test_tune_writes_gains_usable_by_compare(tmp_path):
+    sc = tmp_path / "short.yaml"
+    doc = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
+    doc.update(name="short", duration=1.0, metrics_window=[0.5, 1.0])
+    sc.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "g.yaml"
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "tune", "--controller", "tdc_pd",
+                        "--scenario", str(sc), "--budget", "6", "--seed", "3", "--out", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    assert "# Made by: cfontsm tune --controller tdc_pd" in text and "--seed 3" in text
+    gains = yaml.safe_load(text)["controller"]["ros__parameters"]["tdc_pd"]
+    run, m = run_one(Scenario.load(sc), "tdc_pd", gain_files=[out])
+    assert not m["diverged"] and set(gains) >= {"mbar", "kp", "kd"}
+    assert p.stderr.count("tdc_pd run ") == 6  # the budget is the number of runs
