@@ -8,6 +8,10 @@ PACKAGE = "cfontsm_ros"
 ROS = [
     "ros-jazzy-rclpy[fastrtps]",
     "ros-jazzy-sensor-msgs",
+    "ros-jazzy-std-msgs",
+    "ros-jazzy-std-srvs",
+    "ros-jazzy-diagnostic-msgs",
+    "ros-jazzy-trajectory-msgs",
 ]
 
 setup(
@@ -20,6 +24,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
@@ -27,8 +32,12 @@ setup(
     install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6"],
     extras_require={
         "ros": ROS,
-        "test": ["pytest>=7", "hypothesis>=6"],
+        "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py"],
     },
     zip_safe=True,
-    entry_points={"console_scripts": ["cfontsm = cfontsm_ros.cli:main"]},
+    entry_points={"console_scripts": [
+        "cfontsm = cfontsm_ros.cli:main",
+        "controller = cfontsm_ros.nodes.controller:main",
+        "sim_plant = cfontsm_ros.nodes.sim_plant:main",
+    ]},
 )

@@ -1,5 +1,6 @@
 """``cfontsm``: the package's command line (offline tools; no ROS needed).
 
+    cfontsm demo [--duration 20] [--json F]
     cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
     cfontsm tune --controller NAME --scenario FILE --budget N --seed S --out FILE
 """
@@ -62,10 +63,24 @@ def _tune(args) -> int:
     return 0
 
 
+def _demo(args) -> int:
+    from .demo import demo
+
+    demo(args.duration, args.json, args.out, args.params, args.controller)
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="cfontsm", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("demo", help="sim_plant + controller over ROS 2 on loopback, measured")
+    d.add_argument("--duration", type=float, default=20.0, help="s (default 20)")
+    d.add_argument("--controller", choices=list(CONTROLLERS), help="controller_type (default: config)")
+    d.add_argument("--params", action="append", default=[], help="extra controller parameter file")
+    d.add_argument("--out", default="demo_out", help="directory for the plots (default demo_out)")
+    d.add_argument("--json", help="write the summary to this JSON file")
+    d.set_defaults(func=_demo)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
     c.add_argument("--scenario", action="append", required=True,
                    help="scenario YAML, or the name of a shipped one (repeat for more)")
@@ -88,7 +103,7 @@ def main(argv=None) -> int:
     args.argv = argv
     try:
         return args.func(args)
-    except (ControlError, ValueError, KeyError, OSError) as exc:
+    except (ControlError, ValueError, KeyError, OSError, RuntimeError) as exc:
         print(f"cfontsm {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

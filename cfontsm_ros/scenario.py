@@ -7,14 +7,14 @@ starts, which controllers to run with which gain overrides, and over which windo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import yaml
 
 from .config import config_dir
-from .plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm
+from .plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
 from .trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
@@ -77,13 +77,10 @@ class Scenario:
 
     def make_plant(self) -> CableDrivenArm:
         p = self.plant
-        arm = TwoLinkArm().scaled(float(p.get("inertia_scale", 1.0))).with_payload(float(p.get("payload", 0.0)))
-        c = CableParameters()
-        ks, fr, inertia = (float(p.get(k, 1.0)) for k in ("stiffness_scale", "friction_scale", "inertia_scale"))
-        cable = replace(c, Ks=tuple(ks * x for x in c.Ks), Fc=tuple(fr * x for x in c.Fc),
-                        Fv=tuple(fr * x for x in c.Fv), J=tuple(inertia * x for x in c.J))
         dist = Disturbance(self.disturbance.get("sinusoids", ()), self.disturbance.get("steps", ()))
-        plant = CableDrivenArm(arm, cable, dist)
+        plant = reference_arm(float(p.get("payload", 0.0)), float(p.get("stiffness_scale", 1.0)),
+                              float(p.get("friction_scale", 1.0)), float(p.get("inertia_scale", 1.0)),
+                              dist)
         plant.reset(self.q0)
         return plant
 

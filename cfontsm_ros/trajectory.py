@@ -91,3 +91,50 @@ def _header_lines(path) -> int:
     except ValueError:
         return 1
 
+
+
+class Spline:
+    """Through ``positions`` (rad, one row per point) at ``times`` (s, increasing), starting
+    with velocity ``v0`` and acceleration ``a0`` and ending at rest: a quintic spline, so the
+    acceleration is continuous, also where it joins the motion before it. Holds the end."""
+
+    def __init__(self, times, positions, v0, a0):
+        from scipy.interpolate import make_interp_spline
+
+        t = np.asarray(times, float)
+        p = np.asarray(positions, float)
+        if t.ndim != 1 or len(t) < 2 or p.shape[0] != len(t) or np.any(np.diff(t) <= 0):
+            raise ValueError("spline needs >= 2 points with strictly increasing times")
+        n = p.shape[1]
+        zero = np.zeros(n)
+        if len(t) < 3:  # make_interp_spline(k=5) with 4 end conditions needs 2 more knots
+            t = np.linspace(t[0], t[-1], 3)
+            p = np.vstack([p[0], 0.5 * (p[0] + p[-1]), p[-1]])
+        bc = ([(1, np.asarray(v0, float)), (2, np.asarray(a0, float))], [(1, zero), (2, zero)])
+        self._s = make_interp_spline(t, p, k=5, bc_type=bc)
+        self.t0, self.t1 = t[0], t[-1]
+
+    def sample(self, t):
+        tt = np.clip(np.asarray(t, float), self.t0, self.t1)
+        moving = (np.asarray(t) < self.t1)[..., None]
+        return self._s(tt), self._s(tt, 1) * moving, self._s(tt, 2) * moving
+
+
+class BlendIn:
+    """Start ``trajectory`` smoothly from rest at ``q_start`` (rad): over ``ramp_s`` seconds
+    from ``t0`` the reference moves from ``q_start`` onto the trajectory with a minimum-jerk
+    weight, so position, velocity and acceleration are continuous (zero velocity and
+    acceleration at ``t0``)."""
+
+    def __init__(self, trajectory, q_start, t0: float, ramp_s: float):
+        self.traj, self.q0 = trajectory, np.asarray(q_start, float)
+        self.t0, self.ramp = float(t0), max(float(ramp_s), 1e-9)
+
+    def sample(self, t):
+        q, dq, ddq = self.traj.sample(t)
+        u = np.clip((np.asarray(t, float) - self.t0) / self.ramp, 0.0, 1.0)[..., None]
+        w = u**3 * (10 - 15 * u + 6 * u**2)
+        dw = 30 * u**2 * (1 - u) ** 2 / self.ramp
+        ddw = 60 * u * (1 - u) * (1 - 2 * u) / self.ramp**2
+        d = q - self.q0
+        return self.q0 + w * d, dw * d + w * dq, ddw * d + 2 * dw * dq + w * ddq

@@ -1,7 +1,16 @@
 # Parameters of the cfontsm_ros controller node (ROS 2 parameter file).
-# The gains of each controller type are in config/gains/<type>.yaml.
+# The gains of each controller type default to config/gains/<type>.yaml; override them here as
+# <type>.<gain>: [joint1, joint2], or pass that file with a second --params-file.
 controller:
   ros__parameters:
-    controller_type: cfontsm
-    joints: [joint1, joint2]
-    rate_hz: 1000.0
+    controller_type: cfontsm     # cfontsm | fontsm_integral | fontsm_derivative | tdc_pd | pid
+    joints: [joint1, joint2]     # matched by name in joint_states
+    rate_hz: 1000.0              # steady wall timer
+    state_timeout: 0.02          # s; an older joint state is a fault (zero torque)
+    autostart: false             # else call ~/enable
+    reference:                   # built-in reference, blended in from the pose at enable
+      amplitude: [0.5, 0.4]      # rad
+      frequency_hz: [0.25, 0.4]  # Hz
+      phase: [0.0, 0.0]          # rad
+      offset: [-1.0, 0.3]        # rad, centre
+      ramp_s: 2.0                # s

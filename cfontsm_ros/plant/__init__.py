@@ -2,10 +2,10 @@
 
 from .actuator import Actuator
 from .arm import TwoLinkArm
-from .cable import CableDrivenArm, CableParameters
+from .cable import CableDrivenArm, CableParameters, reference_arm
 from .disturbance import Disturbance
 from .rigid import RigidArmPlant
 from .sensors import Encoder
 
 __all__ = ["Actuator", "TwoLinkArm", "CableDrivenArm", "CableParameters", "Disturbance",
-           "RigidArmPlant", "Encoder"]
+           "RigidArmPlant", "Encoder", "reference_arm"]

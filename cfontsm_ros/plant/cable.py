@@ -13,7 +13,7 @@ several times faster than numpy, and the plant has to run 1 kHz in real time for
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -147,3 +147,17 @@ class CableDrivenArm:
         x = [a, b, c, d, e, g, i, j]
         self._x = x
         self.t += dt
+
+
+def reference_arm(payload: float = 0.0, stiffness_scale: float = 1.0, friction_scale: float = 1.0,
+                  inertia_scale: float = 1.0, disturbance=None, substeps: int = 2) -> CableDrivenArm:
+    """The reference arm, optionally changed: a payload (kg) at the tip of link 2, and scale
+    factors on the cable stiffness Ks, on friction (Fc, Fv) and on every inertia (link masses
+    and inertias, J)."""
+    arm = TwoLinkArm().scaled(inertia_scale).with_payload(payload)
+    c = CableParameters()
+    cable = replace(c, Ks=tuple(stiffness_scale * x for x in c.Ks),
+                    Fc=tuple(friction_scale * x for x in c.Fc),
+                    Fv=tuple(friction_scale * x for x in c.Fv),
+                    J=tuple(inertia_scale * x for x in c.J))
+    return CableDrivenArm(arm, cable, disturbance, substeps)

@@ -1,0 +1,188 @@
+"""``cfontsm demo``: sim_plant and controller as two processes on loopback, measured from
+the topics: RMSE per joint, loop statistics, a plot and optionally a JSON summary."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .config import config_dir
+
+
+def ros_env() -> dict:
+    """This process's environment with DDS kept on loopback and a domain of its own."""
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 100)))
+    return dict(os.environ)
+
+
+def start_node(module: str, params=(), extra=()) -> subprocess.Popen:
+    """``python -m cfontsm_ros.nodes.<module> --ros-args ...``: what ``ros2 run`` would start."""
+    cmd = [sys.executable, "-m", f"cfontsm_ros.nodes.{module}", "--ros-args"]
+    for f in params:
+        cmd += ["--params-file", str(f)]
+    for e in extra:
+        cmd += ["-p", e]
+    return subprocess.Popen(cmd, env=ros_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def stop_node(proc: subprocess.Popen, timeout: float = 10.0) -> int:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+class Recorder:
+    """A node that records the demo's topics (stamps in s) and talks to the controller."""
+
+    def __init__(self):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.node import Node
+        from sensor_msgs.msg import JointState
+        from std_srvs.srv import SetBool
+
+        from .nodes.common import STREAM_SUB
+
+        rclpy.init()
+        self.rclpy = rclpy
+        self.node = Node("cfontsm_demo")
+        self.data = {"joint_states": [], "motor_torque_cmd": [], "reference": []}
+        self.diagnostics = {}
+
+        def keep(topic, field):
+            def cb(msg):
+                st = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+                self.data[topic].append((st, time.monotonic(), list(getattr(msg, field))))
+            return cb
+
+        self.node.create_subscription(JointState, "joint_states", keep("joint_states", "position"), STREAM_SUB)
+        self.node.create_subscription(JointState, "motor_torque_cmd", keep("motor_torque_cmd", "effort"), STREAM_SUB)
+        self.node.create_subscription(JointState, "controller/reference", keep("reference", "position"), STREAM_SUB)
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+        self.enable_client = self.node.create_client(SetBool, "controller/enable")
+        self.SetBool = SetBool
+
+    def _on_diag(self, msg):
+        for s in msg.status:
+            self.diagnostics[s.name] = {"level": int.from_bytes(s.level, "little") if isinstance(s.level, bytes) else int(s.level),
+                                        "message": s.message, **{kv.key: kv.value for kv in s.values}}
+
+    def spin_for(self, seconds: float, until=None) -> bool:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.rclpy.spin_once(self.node, timeout_sec=0.05)
+            if until is not None and until():
+                return True
+        return until is None
+
+    def enable(self, on: bool = True, timeout: float = 30.0) -> tuple[bool, str]:
+        if not self.enable_client.wait_for_service(timeout_sec=timeout):
+            return False, "controller/enable not available"
+        fut = self.enable_client.call_async(self.SetBool.Request(data=on))
+        self.spin_for(timeout, until=fut.done)
+        res = fut.result()
+        return (res.success, res.message) if res else (False, "no answer")
+
+    def close(self):
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+
+
+def analyse(data: dict, t_from: float) -> dict:
+    """RMSE and rates from recorded topics; errors taken at the reference stamps, from
+    t_from seconds after the first reference on."""
+    ref = data["reference"]
+    js = data["joint_states"]
+    cmd = data["motor_torque_cmd"]
+    if len(ref) < 10 or len(js) < 10:
+        raise RuntimeError(f"too little data: {len(ref)} references, {len(js)} joint states")
+    t_r = np.array([r[0] for r in ref])
+    q_d = np.array([r[2] for r in ref])
+    t_j = np.array([r[0] for r in js])
+    q = np.array([r[2] for r in js])
+    order = np.argsort(t_j)
+    t_j, q = t_j[order], q[order]
+    sel = t_r >= t_r[0] + t_from
+    q_at = np.column_stack([np.interp(t_r, t_j, q[:, i]) for i in range(q.shape[1])])
+    e = (q_d - q_at)[sel]
+    t_c = np.array([c[1] for c in cmd])
+    span = t_c[-1] - t_c[0] if len(t_c) > 1 else np.nan
+    t_js = np.array([r[1] for r in js])
+    return {
+        "rmse": np.sqrt(np.mean(e**2, axis=0)).tolist(),
+        "max_abs_error": np.max(np.abs(e), axis=0).tolist(),
+        "command_rate_hz": float((len(t_c) - 1) / span),
+        "joint_state_rate_hz": float((len(t_js) - 1) / (t_js[-1] - t_js[0])),
+        "samples": int(sel.sum()),
+        "t": (t_r - t_r[0]).tolist(), "q_d": q_d.tolist(), "q": q_at.tolist(),
+        "tau": np.column_stack([np.interp(t_r, np.array([c[0] for c in cmd]), np.array([c[2][i] for c in cmd]))
+                                for i in range(q.shape[1])]).tolist(),
+    }
+
+
+def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
+         controller_type: str | None = None) -> dict:
+    ros_env()
+    cfg = config_dir()
+    plant = start_node("sim_plant", [cfg / "sim_plant.yaml"])
+    extra = [f"controller_type:={controller_type}"] if controller_type else []
+    ctrl = start_node("controller", [cfg / "controller.yaml", *controller_params], extra)
+    rec = Recorder()
+    try:
+        if not rec.spin_for(30.0, until=lambda: len(rec.data["joint_states"]) > 50):
+            raise RuntimeError("no joint_states from sim_plant within 30 s")
+        for _ in range(20):  # the controller may not have matched joint_states yet
+            ok, why = rec.enable(True)
+            if ok:
+                break
+            rec.spin_for(0.5)
+        else:
+            raise RuntimeError(f"controller did not enable: {why}")
+        print(f"running for {duration:g} s (domain {os.environ['ROS_DOMAIN_ID']}, loopback only)",
+              file=sys.stderr)
+        for k in range(int(duration)):
+            rec.spin_for(1.0)
+            print(f"  {k + 1} / {duration:g} s", file=sys.stderr, flush=True)
+        rec.spin_for(duration - int(duration))
+        rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
+        diag = dict(rec.diagnostics.get("controller: loop", {}))
+        plant_diag = dict(rec.diagnostics.get("sim_plant: plant", {}))
+    finally:
+        codes = {"controller": stop_node(ctrl), "sim_plant": stop_node(plant)}
+        rec.close()
+    res = analyse(rec.data, t_from=min(duration / 2, 5.0))
+    summary = {k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz", "samples")}
+    summary.update(duration_s=duration, controller_diagnostics=diag, sim_plant_diagnostics=plant_diag,
+                   exit_codes=codes)
+    print(f"RMSE per joint: {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]}; max |e| "
+          f"{[f'{1e3 * x:.3f} mrad' for x in res['max_abs_error']]} (after the first {min(duration / 2, 5.0):g} s)")
+    print(f"motor_torque_cmd {res['command_rate_hz']:.1f} Hz, joint_states {res['joint_state_rate_hz']:.1f} Hz;"
+          f" controller: {diag.get('rate_hz', '?')} Hz, period p99 {diag.get('period_p99_ms', '?')} ms,"
+          f" compute p99 {diag.get('compute_p99_us', '?')} µs, overruns {diag.get('overruns', '?')},"
+          f" mode {diag.get('mode', '?')}; exit codes {codes}")
+    if plot_dir:
+        from .plots import plot_runs
+        from .sim import Run
+        t = np.array(res["t"])
+        run = Run(t, np.array(res["q"]), np.array(res["q_d"]), np.array(res["tau"]),
+                  np.zeros((len(t), 2)), np.zeros((len(t), 2), bool), False)
+        paths = plot_runs(Path(plot_dir), "demo: controller + sim_plant over ROS 2", {"controller": run})
+        summary["plots"] = [str(p) for p in paths]
+        print(f"plots: {', '.join(summary['plots'])}")
+    if json_path:
+        Path(json_path).write_text(json.dumps(summary, indent=2))
+    return summary

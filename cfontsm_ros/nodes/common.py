@@ -1,0 +1,72 @@
+"""Pieces the nodes share: start-up and shutdown, QoS, parameter descriptors, diagnostics."""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
+from rclpy.signals import SignalHandlerOptions
+
+# High-rate state and command streams: the newest sample matters, older ones are useless.
+# Best-effort subscribers match reliable and best-effort publishers alike.
+STREAM_SUB = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
+                        history=HistoryPolicy.KEEP_LAST)
+STREAM_PUB = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                        history=HistoryPolicy.KEEP_LAST)
+
+STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+
+LEVEL = {"ok": DiagnosticStatus.OK, "warn": DiagnosticStatus.WARN, "error": DiagnosticStatus.ERROR}
+
+
+def descriptor(doc: str, low: float | None = None, high: float | None = None,
+               read_only: bool = False, constraints: str = "") -> ParameterDescriptor:
+    d = ParameterDescriptor(description=doc, read_only=read_only, additional_constraints=constraints)
+    if low is not None and high is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high))]
+    return d
+
+
+def status(node, name: str, level: str, message: str, values: dict) -> DiagnosticStatus:
+    return DiagnosticStatus(level=LEVEL[level], name=f"{node.get_name()}: {name}", message=message,
+                            hardware_id="cfontsm_ros",
+                            values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
+
+
+def publish_diagnostics(node, publisher, statuses) -> None:
+    msg = DiagnosticArray(status=list(statuses))
+    msg.header.stamp = node.get_clock().now().to_msg()
+    publisher.publish(msg)
+
+
+def run(node_factory, args=None) -> int:
+    """``main()`` of a node: rclpy parses ``--ros-args``; SIGINT and SIGTERM end the spin with
+    the context still valid, so the node can send its last (safe) command, then exit 0.
+    A node that cannot start (bad parameters) exits 1 with the reason on stderr."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+    try:
+        node = node_factory()
+    except Exception as exc:  # parameter errors end up here: say which, exit non-zero
+        print(f"{getattr(node_factory, '__name__', 'node')}: cannot start: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 1
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.safe_stop()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -1,0 +1,274 @@
+"""``controller`` node: the TDE-CFONTSM loop (or a baseline) on a steady wall timer.
+
+Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``motor_torque_cmd``
+(sensor_msgs/JointState: ``name`` and ``effort`` in N m, joint side), ``~/reference``
+(JointState: position q_d, velocity dq_d, effort ddq_d), ``~/state`` (Float64MultiArray, rows
+e (rad), s (rad/s), N_hat (N m), labelled in its layout) and ``/diagnostics``. Services:
+``~/enable`` (std_srvs/SetBool). Topic ``~/joint_trajectory`` (trajectory_msgs/JointTrajectory)
+replaces the built-in reference while running. Parameters: see the README.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import SetBool
+from diagnostic_msgs.msg import DiagnosticArray
+from trajectory_msgs.msg import JointTrajectory
+
+from ..config import controller_gains
+from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
+from ..control.gains import validate
+from ..supervisor import JointMap, LoopStats, Mode, check_state
+from ..trajectory import BlendIn, Sinusoids, Spline
+from .common import STEADY, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+
+SIGNALS = ("e", "s", "N_hat")
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+class ControllerNode(Node):
+    def __init__(self):
+        super().__init__("controller")
+        self._names = []
+
+        def p(name, value, desc):
+            self._names.append(name)
+            return self.declare_parameter(name, value, desc)
+
+        p("controller_type", "cfontsm", descriptor(
+            "which law runs", constraints=f"one of {list(CONTROLLERS)}; change while disabled"))
+        self.joints = list(p("joints", ["joint1", "joint2"],
+                             descriptor("joint names, matched by name", read_only=True)).value)
+        self.n = len(self.joints)
+        self.rate_hz = p("rate_hz", 1000.0, descriptor("control rate, Hz", 10.0, 5000.0, read_only=True)).value
+        p("state_timeout", 0.02, descriptor("oldest usable joint state, s", 0.001, 1.0))
+        p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))
+        p("reference.amplitude", [0.5, 0.4][: self.n], descriptor("built-in reference amplitude, rad"))
+        p("reference.frequency_hz", [0.25, 0.4][: self.n], descriptor("built-in reference frequency, Hz"))
+        p("reference.phase", [0.0] * self.n, descriptor("built-in reference phase, rad"))
+        p("reference.offset", [-1.0, 0.3][: self.n], descriptor("built-in reference centre, rad"))
+        p("reference.ramp_s", 2.0, descriptor("blend from the measured pose onto the reference, s", 0.0, 60.0))
+        for kind, cls in CONTROLLERS.items():
+            defaults = controller_gains(kind)
+            for spec in cls.GAINS:
+                value = [float(x) for x in np.broadcast_to(np.asarray(defaults[spec.name], float), (self.n,))]
+                p(f"{kind}.{spec.name}", value,
+                  descriptor(f"{spec.doc} [{spec.unit}] per joint".replace(" []", ""),
+                             constraints=spec.allowed()))
+        self._check_all(self._values())  # a bad parameter file stops the node here
+        self._kind = self.get_parameter("controller_type").value
+        self._ctrl = make_controller(self._kind, self._gains(self._kind, self._values()), self.n,
+                                     1.0 / self.rate_hz)
+        self._timeout = self.get_parameter("state_timeout").value
+        self.add_on_set_parameters_callback(self._on_set)
+        self.add_post_set_parameters_callback(self._after_set)
+
+        self._jmap = JointMap(self.joints)
+        self._latest: JointState | None = None
+        self._last_stamp: float | None = None
+        self._mode, self._cause = Mode.DISABLED, ""
+        self._reference = None
+        self._t_enable = 0.0
+        self._q_d = np.zeros(self.n)
+        self._zero = [0.0] * self.n
+        self._stats = LoopStats(1.0 / self.rate_hz)
+        self._saturated_ticks = 0
+        self._age = math.inf
+
+        self.create_subscription(JointState, "joint_states", self._on_state, STREAM_SUB)
+        self.create_subscription(JointTrajectory, "~/joint_trajectory", self._on_trajectory, 10)
+        self._pub_cmd = self.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
+        self._pub_ref = self.create_publisher(JointState, "~/reference", STREAM_PUB)
+        self._pub_state = self.create_publisher(Float64MultiArray, "~/state", STREAM_PUB)
+        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_service(SetBool, "~/enable", self._on_enable)
+        self._cmd = JointState(name=self.joints)
+        self._ref = JointState(name=self.joints)
+        self._state = Float64MultiArray()
+        self._state.layout.dim = [
+            MultiArrayDimension(label="signal:" + ",".join(SIGNALS), size=len(SIGNALS), stride=len(SIGNALS) * self.n),
+            MultiArrayDimension(label="joint:" + ",".join(self.joints), size=self.n, stride=self.n)]
+        self.create_timer(1.0 / self.rate_hz, self._tick, clock=STEADY)
+        self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        self._autostart = self.get_parameter("autostart").value
+        self.get_logger().info(f"{self._kind} on {self.joints} at {self.rate_hz:g} Hz; "
+                               f"{'autostart' if self._autostart else 'disabled until ~/enable'}")
+
+    # Parameters -------------------------------------------------------------------------
+    def _values(self, changes=()) -> dict:
+        values = {name: self.get_parameter(name).value for name in self._names}
+        values.update((prm.name, prm.value) for prm in changes)
+        return values
+
+    def _gains(self, kind: str, values: dict) -> dict:
+        prefix = kind + "."
+        return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
+
+    def _check_all(self, values: dict) -> None:
+        """Raise ValueError naming the first bad parameter of the whole set."""
+        if values["controller_type"] not in CONTROLLERS:
+            raise ValueError(f"controller_type '{values['controller_type']}': one of {list(CONTROLLERS)}")
+        for kind, cls in CONTROLLERS.items():
+            try:
+                validate(cls.GAINS, self._gains(kind, values), self.n)
+            except ParameterError as exc:
+                raise ValueError(f"parameter '{kind}.{exc.name}' = {exc.value!r}: {exc.allowed}") from None
+        for key in ("reference.amplitude", "reference.frequency_hz", "reference.phase", "reference.offset"):
+            v = np.asarray(values[key], float)
+            if v.shape != (self.n,) or not np.isfinite(v).all():
+                raise ValueError(f"parameter '{key}' = {list(values[key])}: needs {self.n} finite values")
+        if not values["state_timeout"] > 0:
+            raise ValueError(f"parameter 'state_timeout' = {values['state_timeout']}: must be > 0 s")
+
+    def _on_set(self, params) -> SetParametersResult:
+        values = self._values(params)
+        try:
+            self._check_all(values)
+        except ValueError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        changed = {prm.name for prm in params}
+        if "controller_type" in changed and values["controller_type"] != self._kind and self._mode == Mode.RUNNING:
+            return SetParametersResult(successful=False,
+                                       reason="controller_type: disable the controller before switching")
+        return SetParametersResult(successful=True)
+
+    def _after_set(self, params) -> None:
+        """Apply an accepted set at once (callbacks never run inside a tick)."""
+        values = self._values()
+        self._timeout = values["state_timeout"]
+        if values["controller_type"] != self._kind:
+            self._kind = values["controller_type"]
+            self._ctrl = make_controller(self._kind, self._gains(self._kind, values), self.n, 1.0 / self.rate_hz)
+        elif any(prm.name.startswith(self._kind + ".") for prm in params):
+            self._ctrl.set_gains(self._gains(self._kind, values))
+
+    # Inputs -----------------------------------------------------------------------------
+    def _on_state(self, msg: JointState) -> None:
+        self._latest = msg
+        if self._autostart and self._mode == Mode.DISABLED:
+            self._autostart = not self._enable()[0]
+
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _measure(self):
+        msg = self._latest
+        if msg is None:
+            raise ValueError("no joint_states received")
+        stamp = _stamp(msg)
+        self._age = self._now() - stamp
+        q, dq = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, self._now(),
+                            self._timeout, self._last_stamp)
+        self._last_stamp = stamp
+        return stamp, q, dq
+
+    def _enable(self) -> tuple[bool, str]:
+        try:
+            _, q, _ = self._measure()
+        except ValueError as exc:
+            return False, f"not enabled: {exc}"
+        values = self._values()
+        ref = Sinusoids([dict(amplitude=values["reference.amplitude"], frequency_hz=values["reference.frequency_hz"],
+                              phase=values["reference.phase"])], values["reference.offset"], self.n)
+        self._t_enable = STEADY.now().nanoseconds * 1e-9
+        self._reference = BlendIn(ref, q, 0.0, values["reference.ramp_s"])
+        self._ctrl.reset()
+        self._mode, self._cause = Mode.RUNNING, ""
+        self.get_logger().info(f"enabled ({self._kind}) at q = {np.round(q, 4).tolist()}")
+        return True, "running"
+
+    def _on_enable(self, request, response):
+        if request.data:
+            response.success, response.message = self._enable()
+        else:
+            self._mode, self._cause = Mode.DISABLED, ""
+            response.success, response.message = True, "disabled"
+            self.get_logger().info("disabled")
+        return response
+
+    def _on_trajectory(self, msg: JointTrajectory) -> None:
+        if self._mode != Mode.RUNNING:
+            self.get_logger().warning("joint_trajectory ignored: the controller is not running")
+            return
+        try:
+            idx = JointMap(self.joints).index(msg.joint_names)
+            t_now = STEADY.now().nanoseconds * 1e-9 - self._t_enable
+            times = [t_now + p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
+            pos = np.array([np.asarray(p.positions, float)[idx] for p in msg.points])
+            if not (len(times) and np.isfinite(pos).all()):
+                raise ValueError("needs at least one point with finite positions")
+            q, dq, ddq = self._reference.sample(t_now)
+            self._reference = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
+        except (ValueError, IndexError) as exc:
+            self.get_logger().error(f"joint_trajectory rejected: {exc}")
+
+    # The loop ---------------------------------------------------------------------------
+    def _fault(self, cause: str) -> None:
+        self._mode, self._cause = Mode.FAULT, cause
+        self.get_logger().error(f"FAULT, zero torque until ~/enable: {cause}")
+
+    def _tick(self) -> None:
+        start = time.perf_counter()
+        tau = self._zero
+        ctrl = self._ctrl
+        if self._mode == Mode.RUNNING:
+            try:
+                stamp, q, dq = self._measure()
+                t = STEADY.now().nanoseconds * 1e-9 - self._t_enable
+                q_d, dq_d, ddq_d = self._reference.sample(t)
+                tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq).tolist()
+                self._saturated_ticks += bool(ctrl.saturated.any())
+                self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
+                sig = ctrl.signals
+                self._state.data = np.concatenate([sig.get(k, self._zero) for k in SIGNALS]).tolist()
+            except (ValueError, ControlError) as exc:
+                self._fault(str(exc))
+                tau = self._zero
+        now = self.get_clock().now().to_msg()
+        self._cmd.header.stamp = now
+        self._cmd.effort = tau
+        self._pub_cmd.publish(self._cmd)
+        if tau is not self._zero:
+            self._ref.header.stamp = now
+            self._pub_ref.publish(self._ref)
+            self._pub_state.publish(self._state)
+        self._stats.tick(start, time.perf_counter())
+
+    def _diagnostics(self) -> None:
+        s = self._stats.summary()
+        level = {Mode.RUNNING: "ok", Mode.DISABLED: "ok", Mode.FAULT: "error"}[self._mode]
+        if self._mode == Mode.RUNNING and s["rate_hz"] < 0.9 * self.rate_hz:
+            level = "warn"
+        values = dict(mode=self._mode.value, cause=self._cause, controller_type=self._kind,
+                      rate_hz=f"{s['rate_hz']:.1f}", target_rate_hz=f"{self.rate_hz:g}",
+                      period_p99_ms=f"{s['period_p99_ms']:.3f}", compute_p99_us=f"{s['compute_p99_us']:.1f}",
+                      overruns=s["overruns"], ticks=s["ticks"],
+                      input_age_ms=f"{self._age * 1e3:.1f}", saturated_ticks=self._saturated_ticks)
+        message = self._mode.value + (f": {self._cause}" if self._cause else "")
+        publish_diagnostics(self, self._pub_diag, [status(self, "loop", level, message, values)])
+
+    def safe_stop(self) -> None:
+        """Last words: a zero-torque command."""
+        self._mode = Mode.DISABLED
+        self._cmd.header.stamp = self.get_clock().now().to_msg()
+        self._cmd.effort = self._zero
+        self._pub_cmd.publish(self._cmd)
+        time.sleep(0.05)  # let it leave before the context goes
+
+
+def main(args=None) -> int:
+    return run(ControllerNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

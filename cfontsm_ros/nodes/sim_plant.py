@@ -1,0 +1,137 @@
+"""``sim_plant`` node: the reference cable-driven arm standing in for the robot.
+
+On a steady timer at ``rate_hz`` it applies the newest ``motor_torque_cmd`` (sensor_msgs/
+JointState, ``effort`` in N m, joints matched by name) if it is fresh, finite and complete,
+else zero torque; steps the plant model; and publishes ``joint_states`` (position from the
+encoder model, velocity as a drive reports it, effort the torque applied). ``~/reset``
+(std_srvs/Trigger) puts the arm back at rest at ``initial_q``. Diagnostics on /diagnostics.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from ..plant import Actuator, Encoder, reference_arm
+from ..supervisor import JointMap, LoopStats
+from .common import STEADY, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+
+
+class SimPlantNode(Node):
+    def __init__(self):
+        super().__init__("sim_plant")
+        p = self.declare_parameter
+        ro = dict(read_only=True)
+        self.joints = list(p("joints", ["joint1", "joint2"], descriptor("joint names", **ro)).value)
+        if len(self.joints) != 2:
+            raise ValueError(f"parameter 'joints': the reference arm has 2 joints, got {self.joints}")
+        self.rate_hz = p("rate_hz", 1000.0, descriptor("plant rate, Hz", 100.0, 10000.0, **ro)).value
+        self.timeout = p("command_timeout", 0.02, descriptor("oldest usable command, s", 0.001, 1.0)).value
+        limit = p("torque_limit", [20.0, 10.0], descriptor("actuator limit, N m", **ro)).value
+        self.q0 = np.asarray(p("initial_q", [-math.pi / 2, 0.0], descriptor("rest pose at start and reset, rad", **ro)).value)
+        scales = {k: p(k, d, descriptor(doc, 0.0, 100.0, **ro)).value for k, d, doc in (
+            ("payload", 0.0, "kg at the tip of link 2"), ("stiffness_scale", 1.0, "times Ks"),
+            ("friction_scale", 1.0, "times Fc and Fv"), ("inertia_scale", 1.0, "times every inertia"))}
+        res = p("encoder_resolution_deg", 0.009, descriptor("encoder step, degrees", 0.0, 10.0, **ro)).value
+        noise = p("noise_std_deg", 0.0, descriptor("encoder noise, degrees RMS", 0.0, 10.0, **ro)).value
+        seed = p("seed", 0, descriptor("noise seed", **ro)).value
+        if len(limit) != 2 or not all(x > 0 and math.isfinite(x) for x in limit):
+            raise ValueError(f"parameter 'torque_limit' = {list(limit)}: needs 2 positive values, N m")
+        if self.q0.shape != (2,) or not np.isfinite(self.q0).all():
+            raise ValueError(f"parameter 'initial_q' = {self.q0.tolist()}: needs 2 finite angles, rad")
+        if scales["stiffness_scale"] <= 0 or scales["inertia_scale"] <= 0:
+            raise ValueError("parameters 'stiffness_scale' and 'inertia_scale' must be > 0")
+
+        self.dt = 1.0 / self.rate_hz
+        self.plant = reference_arm(**scales)
+        self.actuator = Actuator(limit)
+        self.encoder = Encoder(2, math.radians(res), math.radians(noise), seed)
+        self._jmap = JointMap(self.joints)
+        self._cmd: JointState | None = None
+        self._cause = "no command yet"
+        self._stats = LoopStats(self.dt)
+        self._zero_ticks = 0
+        self._reset()
+
+        self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
+        self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
+        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self._msg = JointState(name=self.joints)
+        self.create_timer(self.dt, self._tick, clock=STEADY)
+        self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        self.get_logger().info(f"reference arm on {self.joints} at {self.rate_hz:g} Hz")
+
+    def _reset(self) -> None:
+        self.plant.reset(self.q0)
+        self.encoder.reset()
+        self.actuator.reset()
+        self._applied = np.zeros(2)
+
+    def _on_reset(self, request, response):
+        self._reset()
+        response.success, response.message = True, f"at rest at {self.q0.tolist()}"
+        return response
+
+    def _on_cmd(self, msg: JointState) -> None:
+        self._cmd = msg
+
+    def _command(self) -> np.ndarray:
+        """The newest command as joint torques, or zero with the reason in ``_cause``."""
+        msg = self._cmd
+        if msg is None:
+            return np.zeros(2)
+        try:
+            if len(msg.effort) != len(msg.name):
+                raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
+            age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
+            if age > self.timeout:
+                raise ValueError(f"command {age * 1e3:.1f} ms old (limit {self.timeout * 1e3:.0f} ms)")
+            tau = np.asarray(msg.effort, float)[self._jmap.index(msg.name)]
+            if not np.isfinite(tau).all():
+                raise ValueError(f"non-finite command {tau.tolist()}")
+        except ValueError as exc:
+            self._cause = str(exc)
+            return np.zeros(2)
+        self._cause = ""
+        return tau
+
+    def _tick(self) -> None:
+        start = time.perf_counter()
+        tau = self._command()
+        self._zero_ticks += bool(self._cause)
+        self._applied = self.actuator.apply(tau, self.dt)
+        self.plant.step(self._applied, self.dt)
+        q = self.encoder.measure(self.plant.q, self.dt)
+        m = self._msg
+        m.header.stamp = self.get_clock().now().to_msg()
+        m.position, m.velocity, m.effort = q.tolist(), self.encoder.velocity().tolist(), self._applied.tolist()
+        self._pub.publish(m)
+        self._stats.tick(start, time.perf_counter())
+
+    def _diagnostics(self) -> None:
+        s = self._stats.summary()
+        level = "warn" if self._cause else "ok"
+        values = dict(rate_hz=f"{s['rate_hz']:.1f}", target_rate_hz=f"{self.rate_hz:g}",
+                      period_p99_ms=f"{s['period_p99_ms']:.3f}", compute_p99_us=f"{s['compute_p99_us']:.1f}",
+                      overruns=s["overruns"], ticks=s["ticks"], zero_torque_ticks=self._zero_ticks,
+                      command=self._cause or "fresh",
+                      saturated=bool(np.any(np.abs(self._applied) >= self.actuator.limit)))
+        publish_diagnostics(self, self._pub_diag, [status(self, "plant", level, self._cause or "tracking commands", values)])
+
+    def safe_stop(self) -> None:
+        pass
+
+
+def main(args=None) -> int:
+    return run(SimPlantNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

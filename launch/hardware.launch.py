@@ -1,0 +1,29 @@
+"""controller + CAN bridge for the real arm: `ros2 launch cfontsm_ros hardware.launch.py`.
+
+Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml), controller_type.
+The controller starts disabled: enable it with `ros2 service call /controller/enable
+std_srvs/srv/SetBool "{data: true}"` once the bridge reports its drives enabled.
+The `bridge` executable is the subject of its own issue; until it is installed this file only
+starts the controller's side.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    cfg = os.path.join(get_package_share_directory("cfontsm_ros"), "config")
+    return LaunchDescription([
+        DeclareLaunchArgument("controller_type", default_value="cfontsm"),
+        DeclareLaunchArgument("bridge_params", default_value=os.path.join(cfg, "hardware_mit.yaml")),
+        Node(package="cfontsm_ros", executable="bridge", name="bridge", output="screen",
+             parameters=[LaunchConfiguration("bridge_params")]),
+        Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
+             parameters=[os.path.join(cfg, "controller.yaml"),
+                         {"controller_type": LaunchConfiguration("controller_type"), "autostart": False}]),
+    ])

@@ -1,0 +1,26 @@
+"""controller + sim_plant with the shipped parameter files: `ros2 launch cfontsm_ros sim.launch.py`.
+
+Arguments: controller_type (default from config/controller.yaml), autostart (default false).
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    cfg = os.path.join(get_package_share_directory("cfontsm_ros"), "config")
+    return LaunchDescription([
+        DeclareLaunchArgument("controller_type", default_value="cfontsm"),
+        DeclareLaunchArgument("autostart", default_value="false"),
+        Node(package="cfontsm_ros", executable="sim_plant", name="sim_plant", output="screen",
+             parameters=[os.path.join(cfg, "sim_plant.yaml")]),
+        Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
+             parameters=[os.path.join(cfg, "controller.yaml"),
+                         {"controller_type": LaunchConfiguration("controller_type"),
+                          "autostart": LaunchConfiguration("autostart")}]),
+    ])

@@ -1,0 +1,31 @@
+"""`colcon build` of the package (colcon from PyPI) lays out what `ros2 run` and `ros2 launch` use."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_colcon_build_install_layout(tmp_path):
+    colcon = Path(sys.executable).with_name("colcon")
+    if not colcon.exists():
+        pytest.skip("colcon is not installed (pip install -e '.[test]')")
+    src = tmp_path / "src" / "cfontsm_ros"
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        ".git", "build", "install", "log", "*.egg-info", "__pycache__", ".venv", "out", "demo_out"))
+    p = subprocess.run([str(colcon), "build", "--base-paths", "src"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    prefix = tmp_path / "install" / "cfontsm_ros"
+    for exe in ("controller", "sim_plant", "cfontsm"):
+        assert (prefix / "lib" / "cfontsm_ros" / exe).is_file(), exe
+    assert (prefix / "share" / "ament_index" / "resource_index" / "packages" / "cfontsm_ros").is_file()
+    share = prefix / "share" / "cfontsm_ros"
+    assert (share / "package.xml").is_file()
+    assert {"controller.yaml", "sim_plant.yaml"} <= {f.name for f in (share / "config").iterdir()}
+    assert (share / "config" / "gains" / "cfontsm.yaml").is_file()
+    assert {"sim.launch.py", "hardware.launch.py"} <= {f.name for f in (share / "launch").iterdir()}

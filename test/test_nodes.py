@@ -1,0 +1,239 @@
+"""Topic-level integration tests: controller and sim_plant as separate processes on loopback.
+
+Each test starts the nodes it needs with ``python -m cfontsm_ros.nodes.<name> --ros-args``
+(what ``ros2 run`` starts) in this run's own ROS_DOMAIN_ID, and talks to them from a test node.
+Bounds are generous: the machine has 2 cores and is shared.
+"""
+
+import math
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+from cfontsm_ros.config import config_dir  # noqa: E402
+from cfontsm_ros.demo import Recorder, analyse, start_node, stop_node  # noqa: E402
+
+CFG = config_dir()
+
+
+@pytest.fixture(scope="module")
+def rec():
+    r = Recorder()
+    yield r
+    r.close()
+
+
+@pytest.fixture
+def nodes():
+    procs = []
+
+    def start(name, params=(), extra=()):
+        p = start_node(name, params, extra)
+        procs.append(p)
+        return p
+
+    yield start
+    for p in procs:
+        if p.poll() is None:
+            os.kill(p.pid, signal.SIGCONT)
+        stop_node(p)
+
+
+def clear(rec):
+    for v in rec.data.values():
+        v.clear()
+    rec.diagnostics.clear()
+
+
+def wait_for(rec, cond, timeout, what):
+    assert rec.spin_for(timeout, until=cond), f"timed out after {timeout} s waiting for {what}"
+
+
+def enable(rec, timeout=20.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        ok, why = rec.enable(True)
+        if ok:
+            return
+        rec.spin_for(0.3)
+    raise AssertionError(f"enable failed: {why}")
+
+
+def diag(rec, name="controller: loop"):
+    rec.diagnostics.pop(name, None)
+    wait_for(rec, lambda: name in rec.diagnostics, 5.0, f"diagnostics '{name}'")
+    return rec.diagnostics[name]
+
+
+def last_cmd(rec):
+    return rec.data["motor_torque_cmd"][-1][2] if rec.data["motor_torque_cmd"] else None
+
+
+def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
+    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("controller", [CFG / "controller.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    enable(rec)
+    clear(rec)
+    rec.spin_for(8.0)
+    res = analyse(rec.data, t_from=4.0)
+    assert max(res["rmse"]) < 0.02, res["rmse"]            # rad; the reference swings 0.5 rad
+    assert 500 < res["command_rate_hz"] < 1100, res["command_rate_hz"]
+    d = diag(rec)
+    assert d["mode"] == "running" and d["level"] in (0, 1), d
+    cmds = np.array([c[2] for c in rec.data["motor_torque_cmd"]])
+    assert np.isfinite(cmds).all() and np.abs(cmds).max() > 0.1
+
+
+def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("controller", [CFG / "controller.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    enable(rec)
+    rec.spin_for(1.0)
+    os.kill(plant.pid, signal.SIGSTOP)
+    t_stop = time.monotonic()
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after SIGSTOP")
+    reaction = time.monotonic() - t_stop
+    assert reaction < 1.0, reaction
+    d = diag(rec)
+    assert d["mode"] == "fault" and "stale" in d["cause"] and d["level"] == 2, d
+    os.kill(plant.pid, signal.SIGCONT)
+    rec.spin_for(1.0)
+    assert diag(rec)["mode"] == "fault"  # stays in fault until enabled again
+    enable(rec)
+    rec.spin_for(1.0)
+    assert diag(rec)["mode"] == "running"
+    assert max(abs(x) for x in last_cmd(rec)) > 0.0
+
+
+def test_plant_killed_gives_zero_torque(rec, nodes):
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("controller", [CFG / "controller.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    enable(rec)
+    rec.spin_for(1.0)
+    plant.kill()
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after the plant died")
+    assert diag(rec)["mode"] == "fault"
+
+
+@pytest.mark.parametrize("bad,cause", [
+    (dict(position=[math.nan, 0.0]), "non-finite"),
+    (dict(position=[0.1]), "inconsistent lengths"),
+    (dict(name=["joint1", "elbow"]), "missing"),
+    (dict(position=[math.inf, 0.0]), "non-finite"),
+])
+def test_bad_joint_state_faults_without_non_finite_command(rec, nodes, bad, cause):
+    from sensor_msgs.msg import JointState
+
+    from cfontsm_ros.nodes.common import STREAM_PUB
+
+    nodes("controller", [CFG / "controller.yaml"])
+    pub = rec.node.create_publisher(JointState, "joint_states", STREAM_PUB)
+    good = dict(name=["joint1", "joint2"], position=[-1.0, 0.3], velocity=[0.0, 0.0])
+
+    def send(fields):
+        msg = JointState(**fields)
+        msg.header.stamp = rec.node.get_clock().now().to_msg()
+        pub.publish(msg)
+
+    try:
+        clear(rec)
+        end = time.monotonic() + 20
+        ok = False
+        while time.monotonic() < end and not ok:  # enable on good states
+            send(good)
+            rec.spin_for(0.01)
+            if len(rec.data["motor_torque_cmd"]) > 5:
+                ok, _ = rec.enable(True, timeout=2.0)
+        assert ok
+        for _ in range(30):
+            send(good)
+            rec.spin_for(0.005)
+        for _ in range(20):
+            send({**good, **bad})
+            rec.spin_for(0.005)
+        wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque")
+        d = diag(rec)
+        assert d["mode"] == "fault" and cause in d["cause"], d
+        cmds = np.array([c[2] for c in rec.data["motor_torque_cmd"]])
+        assert np.isfinite(cmds).all()
+    finally:
+        rec.node.destroy_publisher(pub)
+
+
+def _set_params(rec, params, node="controller"):
+    from rcl_interfaces.srv import GetParameters, SetParameters
+    from rclpy.parameter import Parameter
+
+    cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
+    get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
+    try:
+        assert cli.wait_for_service(timeout_sec=20.0)
+        fut = cli.call_async(SetParameters.Request(
+            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]))
+        wait_for(rec, fut.done, 10.0, "set_parameters")
+        results = fut.result().results
+        fut = get.call_async(GetParameters.Request(names=list(params)))
+        wait_for(rec, fut.done, 10.0, "get_parameters")
+        values = [list(v.double_array_value) or v.double_value for v in fut.result().values]
+        return results, values
+    finally:
+        rec.node.destroy_client(cli)
+        rec.node.destroy_client(get)
+
+
+def test_parameter_sets_like_ros2_param_set(rec, nodes):
+    nodes("controller", [CFG / "controller.yaml"])
+    results, values = _set_params(rec, {"cfontsm.lambda1": [1.5, 0.5]})
+    assert not results[0].successful and "cfontsm.lambda1[0]" in results[0].reason, results[0].reason
+    assert values[0] != [1.5, 0.5]
+    results, values = _set_params(rec, {"cfontsm.k1": [42.0, 43.0]})
+    assert results[0].successful, results[0].reason
+    assert values[0] == [42.0, 43.0]
+    results, _ = _set_params(rec, {"controller_type": "lqr"})
+    assert not results[0].successful and "controller_type" in results[0].reason
+
+
+def test_bad_parameter_file_refuses_to_start(tmp_path):
+    f = tmp_path / "bad.yaml"
+    f.write_text("controller:\n  ros__parameters:\n    cfontsm:\n      gamma: [1.5, 0.5]\n")
+    p = start_node("controller", [f])
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 1 and "cfontsm.gamma[0]" in out, out
+    f.write_text("controller:\n  ros__parameters:\n    rate_hz: fast\n")
+    p = start_node("controller", [f])
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode != 0 and "rate_hz" in out, out
+
+
+def test_enable_disable_and_clean_shutdown(rec, nodes):
+    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    ctrl = nodes("controller", [CFG / "controller.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    rec.spin_for(0.5)
+    assert last_cmd(rec) == [0.0, 0.0] and diag(rec)["mode"] == "disabled"  # starts disabled
+    enable(rec)
+    rec.spin_for(1.0)
+    assert max(abs(x) for x in last_cmd(rec)) > 0.0
+    ok, _ = rec.enable(False)
+    assert ok
+    rec.spin_for(0.3)
+    assert last_cmd(rec) == [0.0, 0.0]
+    enable(rec)
+    rec.spin_for(0.5)
+    clear(rec)
+    assert stop_node(ctrl) == 0
+    rec.spin_for(0.5)
+    assert last_cmd(rec) == [0.0, 0.0]  # its last word was zero torque
