@@ -48,7 +48,7 @@ def stop_node(proc: subprocess.Popen, timeout: float = 10.0) -> int:
 class Recorder:
     """A node that records the demo's topics (stamps in s) and talks to the controller."""
 
-    def __init__(self):
+    def __init__(self, record: bool = True):
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from rclpy.node import Node
@@ -69,9 +69,10 @@ class Recorder:
                 self.data[topic].append((st, time.monotonic(), list(getattr(msg, field))))
             return cb
 
-        self.node.create_subscription(JointState, "joint_states", keep("joint_states", "position"), STREAM_SUB)
-        self.node.create_subscription(JointState, "motor_torque_cmd", keep("motor_torque_cmd", "effort"), STREAM_SUB)
-        self.node.create_subscription(JointState, "controller/reference", keep("reference", "position"), STREAM_SUB)
+        if record:  # the 1 kHz topics; without them only diagnostics are read
+            for topic, field in (("joint_states", "position"), ("motor_torque_cmd", "effort"),
+                                 ("controller/reference", "position")):
+                self.node.create_subscription(JointState, topic, keep(topic.split("/")[-1], field), STREAM_SUB)
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
         self.enable_client = self.node.create_client(SetBool, "controller/enable")
         self.SetBool = SetBool

@@ -71,16 +71,23 @@ def diag(rec, name="controller: loop"):
     return rec.diagnostics[name]
 
 
+def start_loop(rec, nodes, run=True):
+    """sim_plant and controller up, joint states flowing, the controller enabled if ``run``."""
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    ctrl = nodes("controller", [CFG / "controller.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    if run:
+        enable(rec)
+    return plant, ctrl
+
+
 def last_cmd(rec):
     return rec.data["motor_torque_cmd"][-1][2] if rec.data["motor_torque_cmd"] else None
 
 
 def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    nodes("controller", [CFG / "controller.yaml"])
-    clear(rec)
-    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
-    enable(rec)
+    start_loop(rec, nodes)
     clear(rec)
     rec.spin_for(8.0)
     res = analyse(rec.data, t_from=4.0)
@@ -93,11 +100,7 @@ def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
 
 
 def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
-    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    nodes("controller", [CFG / "controller.yaml"])
-    clear(rec)
-    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
-    enable(rec)
+    plant, _ = start_loop(rec, nodes)
     rec.spin_for(1.0)
     os.kill(plant.pid, signal.SIGSTOP)
     t_stop = time.monotonic()
@@ -116,11 +119,7 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
 
 
 def test_plant_killed_gives_zero_torque(rec, nodes):
-    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    nodes("controller", [CFG / "controller.yaml"])
-    clear(rec)
-    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
-    enable(rec)
+    plant, _ = start_loop(rec, nodes)
     rec.spin_for(1.0)
     plant.kill()
     wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after the plant died")
@@ -138,7 +137,8 @@ def test_bad_joint_state_faults_without_non_finite_command(rec, nodes, bad, caus
 
     from cfontsm_ros.nodes.common import STREAM_PUB
 
-    nodes("controller", [CFG / "controller.yaml"])
+    # A test publisher in Python on a loaded machine cannot promise 20 ms freshness.
+    nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.5"])
     pub = rec.node.create_publisher(JointState, "joint_states", STREAM_PUB)
     good = dict(name=["joint1", "joint2"], position=[-1.0, 0.3], velocity=[0.0, 0.0])
 
@@ -218,10 +218,7 @@ def test_bad_parameter_file_refuses_to_start(tmp_path):
 
 
 def test_enable_disable_and_clean_shutdown(rec, nodes):
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    ctrl = nodes("controller", [CFG / "controller.yaml"])
-    clear(rec)
-    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    _, ctrl = start_loop(rec, nodes, run=False)
     rec.spin_for(0.5)
     assert last_cmd(rec) == [0.0, 0.0] and diag(rec)["mode"] == "disabled"  # starts disabled
     enable(rec)

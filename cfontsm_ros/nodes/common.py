@@ -44,6 +44,25 @@ def publish_diagnostics(node, publisher, statuses) -> None:
     publisher.publish(msg)
 
 
+EXECUTORS = ("single", "events")
+
+
+def declare_executor(node, default: str = "single") -> None:
+    node.declare_parameter("executor", default, descriptor(
+        "rclpy executor: single (SingleThreadedExecutor) or events (experimental EventsExecutor)",
+        read_only=True, constraints=f"one of {list(EXECUTORS)}"))
+    if node.get_parameter("executor").value not in EXECUTORS:
+        raise ValueError(f"parameter 'executor' = {node.get_parameter('executor').value!r}: one of {list(EXECUTORS)}")
+
+
+def make_executor(kind: str):
+    if kind == "events":
+        from rclpy.experimental.events_executor import EventsExecutor
+        return EventsExecutor()
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor()
+
+
 def run(node_factory, args=None) -> int:
     """``main()`` of a node: rclpy parses ``--ros-args``; SIGINT and SIGTERM end the spin with
     the context still valid, so the node can send its last (safe) command, then exit 0.
@@ -61,8 +80,10 @@ def run(node_factory, args=None) -> int:
         print(f"{getattr(node_factory, '__name__', 'node')}: cannot start: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         return 1
+    executor = make_executor(node.get_parameter("executor").value)
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
+        executor.spin()
     except KeyboardInterrupt:
         pass
     finally:

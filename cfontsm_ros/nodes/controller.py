@@ -16,6 +16,7 @@ import time
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool
@@ -27,7 +28,7 @@ from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
 from ..supervisor import JointMap, LoopStats, Mode, check_state
 from ..trajectory import BlendIn, Sinusoids, Spline
-from .common import STEADY, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
 
 SIGNALS = ("e", "s", "N_hat")
 
@@ -52,6 +53,7 @@ class ControllerNode(Node):
         self.n = len(self.joints)
         self.rate_hz = p("rate_hz", 1000.0, descriptor("control rate, Hz", 10.0, 5000.0, read_only=True)).value
         p("state_timeout", 0.02, descriptor("oldest usable joint state, s", 0.001, 1.0))
+        declare_executor(self)
         p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))
         p("reference.amplitude", [0.5, 0.4][: self.n], descriptor("built-in reference amplitude, rad"))
         p("reference.frequency_hz", [0.25, 0.4][: self.n], descriptor("built-in reference frequency, Hz"))
@@ -221,6 +223,7 @@ class ControllerNode(Node):
         start = time.perf_counter()
         tau = self._zero
         ctrl = self._ctrl
+        latency = math.nan
         if self._mode == Mode.RUNNING:
             try:
                 stamp, q, dq = self._measure()
@@ -234,7 +237,11 @@ class ControllerNode(Node):
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
                 tau = self._zero
-        now = self.get_clock().now().to_msg()
+        ready = time.perf_counter()
+        now_ns = self.get_clock().now().nanoseconds
+        if tau is not self._zero:
+            latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
+        now = Time(nanoseconds=now_ns).to_msg()
         self._cmd.header.stamp = now
         self._cmd.effort = tau
         self._pub_cmd.publish(self._cmd)
@@ -242,7 +249,7 @@ class ControllerNode(Node):
             self._ref.header.stamp = now
             self._pub_ref.publish(self._ref)
             self._pub_state.publish(self._state)
-        self._stats.tick(start, time.perf_counter())
+        self._stats.tick(start, ready, time.perf_counter(), latency)
 
     def _diagnostics(self) -> None:
         s = self._stats.summary()
@@ -250,10 +257,8 @@ class ControllerNode(Node):
         if self._mode == Mode.RUNNING and s["rate_hz"] < 0.9 * self.rate_hz:
             level = "warn"
         values = dict(mode=self._mode.value, cause=self._cause, controller_type=self._kind,
-                      rate_hz=f"{s['rate_hz']:.1f}", target_rate_hz=f"{self.rate_hz:g}",
-                      period_p99_ms=f"{s['period_p99_ms']:.3f}", compute_p99_us=f"{s['compute_p99_us']:.1f}",
-                      overruns=s["overruns"], ticks=s["ticks"],
-                      input_age_ms=f"{self._age * 1e3:.1f}", saturated_ticks=self._saturated_ticks)
+                      target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" for k, v in s.items()},
+                      input_age_ms=f"{self._age * 1e3:.2f}", saturated_ticks=self._saturated_ticks)
         message = self._mode.value + (f": {self._cause}" if self._cause else "")
         publish_diagnostics(self, self._pub_diag, [status(self, "loop", level, message, values)])
 

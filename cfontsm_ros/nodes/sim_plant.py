@@ -20,7 +20,7 @@ from std_srvs.srv import Trigger
 
 from ..plant import Actuator, Encoder, reference_arm
 from ..supervisor import JointMap, LoopStats
-from .common import STEADY, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
 
 
 class SimPlantNode(Node):
@@ -28,6 +28,7 @@ class SimPlantNode(Node):
         super().__init__("sim_plant")
         p = self.declare_parameter
         ro = dict(read_only=True)
+        declare_executor(self)
         self.joints = list(p("joints", ["joint1", "joint2"], descriptor("joint names", **ro)).value)
         if len(self.joints) != 2:
             raise ValueError(f"parameter 'joints': the reference arm has 2 joints, got {self.joints}")
@@ -73,6 +74,7 @@ class SimPlantNode(Node):
         self.encoder.reset()
         self.actuator.reset()
         self._applied = np.zeros(2)
+        self._t0, self._steps, self._dropped = time.perf_counter(), 0, 0
 
     def _on_reset(self, request, response):
         self._reset()
@@ -103,24 +105,33 @@ class SimPlantNode(Node):
         return tau
 
     def _tick(self) -> None:
+        """Advance the plant to the wall clock: the real arm does not wait for a late tick,
+        so a late tick steps twice (up to 5 steps; beyond that the lag is dropped)."""
         start = time.perf_counter()
+        due = int((start - self._t0) / self.dt) - self._steps
+        if due > 5:
+            self._dropped += due - 5
+            self._steps += due - 5
+            due = 5
         tau = self._command()
         self._zero_ticks += bool(self._cause)
-        self._applied = self.actuator.apply(tau, self.dt)
-        self.plant.step(self._applied, self.dt)
+        for _ in range(max(due, 1)):
+            self._applied = self.actuator.apply(tau, self.dt)
+            self.plant.step(self._applied, self.dt)
+        self._steps += max(due, 1)
         q = self.encoder.measure(self.plant.q, self.dt)
         m = self._msg
         m.header.stamp = self.get_clock().now().to_msg()
         m.position, m.velocity, m.effort = q.tolist(), self.encoder.velocity().tolist(), self._applied.tolist()
+        ready = time.perf_counter()
         self._pub.publish(m)
-        self._stats.tick(start, time.perf_counter())
+        self._stats.tick(start, ready, time.perf_counter())
 
     def _diagnostics(self) -> None:
         s = self._stats.summary()
         level = "warn" if self._cause else "ok"
-        values = dict(rate_hz=f"{s['rate_hz']:.1f}", target_rate_hz=f"{self.rate_hz:g}",
-                      period_p99_ms=f"{s['period_p99_ms']:.3f}", compute_p99_us=f"{s['compute_p99_us']:.1f}",
-                      overruns=s["overruns"], ticks=s["ticks"], zero_torque_ticks=self._zero_ticks,
+        values = dict(target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" for k, v in s.items()},
+                      plant_steps=self._steps, steps_dropped=self._dropped, zero_torque_ticks=self._zero_ticks,
                       command=self._cause or "fresh",
                       saturated=bool(np.any(np.abs(self._applied) >= self.actuator.limit)))
         publish_diagnostics(self, self._pub_diag, [status(self, "plant", level, self._cause or "tracking commands", values)])

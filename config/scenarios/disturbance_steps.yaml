@@ -3,7 +3,7 @@ description: nominal with torque steps at 12 s and 16 s and a 2 Hz disturbance
 duration: 20.0
 dt: 0.001
 metrics_window: [10.0, 20.0]
-plant: {torque_limit: [20.0, 10.0]}
+plant: {torque_limit: [20.0, 10.0], actuator: {mode: delay}}
 disturbance:
   sinusoids: [{amplitude: [1.0, 0.4], frequency_hz: 2.0}]
   steps:

@@ -3,7 +3,7 @@ description: two-sine reference four times faster (1 / 1.5 Hz), near the cable m
 duration: 20.0
 dt: 0.001
 metrics_window: [10.0, 20.0]
-plant: {torque_limit: [20.0, 10.0]}
+plant: {torque_limit: [20.0, 10.0], actuator: {mode: delay}}
 disturbance:
   sinusoids: [{amplitude: [0.3, 0.1], frequency_hz: 0.7}]
 reference:

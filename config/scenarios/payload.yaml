@@ -3,7 +3,7 @@ description: nominal with 0.5 kg at the tip of link 2 (unknown to the controller
 duration: 20.0
 dt: 0.001
 metrics_window: [10.0, 20.0]
-plant: {payload: 0.5, torque_limit: [20.0, 10.0]}
+plant: {payload: 0.5, torque_limit: [20.0, 10.0], actuator: {mode: delay}}
 disturbance:
   sinusoids: [{amplitude: [0.3, 0.1], frequency_hz: 0.7}]
 reference:

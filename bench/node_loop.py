@@ -1,0 +1,97 @@
+"""Benchmark: the controller node's loop against a bare rclpy steady timer, per executor.
+
+    python bench/node_loop.py [--seconds 15] [--rate 1000]
+
+For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
+controller (autostart, cfontsm) as separate processes, and beside them a bare node with only a
+steady timer at the same rate and the same executor, all at once on loopback. After
+``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
+figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
+p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
+ratio of the controller's p99 period deviation to the bare timer's. Targets: rate >= 99 % of
+nominal; deviation ratio <= 1.25; compute p99 <= 100 µs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+
+from cfontsm_ros.demo import Recorder, ros_env, start_node, stop_node
+
+BARE = r'''
+import json, sys, time, signal
+import numpy as np
+import rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from cfontsm_ros.nodes.common import STEADY, make_executor
+rate, kind, seconds = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
+rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+node = Node("bare_timer")
+stamps = []
+node.create_timer(1.0 / rate, lambda: stamps.append(time.perf_counter()), clock=STEADY)
+ex = make_executor(kind)
+ex.add_node(node)
+end = time.monotonic() + seconds
+while time.monotonic() < end:
+    ex.spin_once(timeout_sec=0.1)
+p = np.diff(np.array(stamps[int(rate):]))  # skip the first second
+nominal = 1.0 / rate
+print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.percentile(p, 50) * 1e3),
+                  "period_p99_ms": float(np.percentile(p, 99) * 1e3), "period_max_ms": float(p.max() * 1e3),
+                  "period_dev_p99_us": float(np.percentile(np.abs(p - nominal), 99) * 1e6)}))
+'''
+
+
+def measure(kind: str, seconds: float, rate: float) -> dict:
+    extra = [f"executor:={kind}", f"rate_hz:={rate}"]
+    plant = start_node("sim_plant", extra=extra)
+    ctrl = start_node("controller", extra=extra + ["autostart:=true"])
+    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3)],
+                            env=ros_env(), stdout=subprocess.PIPE, text=True)
+    rec = Recorder(record=False)
+    try:
+        rec.spin_for(seconds + 3, until=None)
+        rec.spin_for(3.0, until=lambda: "controller: loop" in rec.diagnostics)
+        c = dict(rec.diagnostics.get("controller: loop", {}))
+        s = dict(rec.diagnostics.get("sim_plant: plant", {}))
+    finally:
+        stop_node(ctrl)
+        stop_node(plant)
+        rec.close()
+    b = json.loads(bare.communicate(timeout=30)[0].strip().splitlines()[-1])
+    return {"controller": c, "sim_plant": s, "bare": b}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seconds", type=float, default=15.0)
+    p.add_argument("--rate", type=float, default=1000.0)
+    p.add_argument("--executors", default="single,events")
+    args = p.parse_args()
+    ros_env()
+    keys = ("rate_hz", "period_p50_ms", "period_p99_ms", "period_max_ms", "period_dev_p99_us")
+    for kind in args.executors.split(","):
+        r = measure(kind, args.seconds, args.rate)
+        c, s, b = r["controller"], r["sim_plant"], r["bare"]
+        print(f"\nexecutor {kind}: {args.seconds:g} s at {args.rate:g} Hz, controller in mode {c.get('mode')}")
+        print(f"  {'':<12} " + " ".join(f"{k:>18}" for k in keys))
+        for name, d in (("controller", c), ("sim_plant", s), ("bare timer", b)):
+            print(f"  {name:<12} " + " ".join(f"{float(d.get(k, 'nan')):>18.4g}" for k in keys))
+        dev = float(c.get("period_dev_p99_us", "nan")) / b["period_dev_p99_us"]
+        print(f"  controller compute p50/p99 {float(c.get('compute_p50_us', 'nan')):.1f} / "
+              f"{float(c.get('compute_p99_us', 'nan')):.1f} µs (target p99 <= 100), whole tick p99 "
+              f"{float(c.get('tick_p99_us', 'nan')):.1f} µs, overruns {c.get('overruns')} of {c.get('ticks')}")
+        print(f"  JointState-to-command latency p50/p99 {float(c.get('latency_p50_ms', 'nan')):.3f} / "
+              f"{float(c.get('latency_p99_ms', 'nan')):.3f} ms")
+        print(f"  rate {float(c.get('rate_hz', 'nan')) / args.rate * 100:.2f} % of nominal (target >= 99 %);"
+              f" p99 period deviation {dev:.2f} x the bare timer's (target <= 1.25)")
+        time.sleep(1.0)
+
+
+if __name__ == "__main__":
+    main()
