@@ -43,16 +43,16 @@ def _tune(args) -> int:
     from .tune import tune
 
     _kinds(args.controller)
-    scenario = Scenario.load(args.scenario)
-    r = tune(args.controller, scenario, args.budget, args.seed, args.gains)
+    scenarios = [Scenario.load(s) for s in args.scenario]
+    r = tune(args.controller, scenarios, args.budget, args.seed, args.gains)
     m = r["metrics"]
     command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
     header = [
         f"# Gains of the {args.controller} controller (ROS 2 parameter file; --params-file).",
         f"# Made by: {command}",
-        f"# Tuned on scenario '{scenario.name}' with seed {args.seed} and {r['runs']} runs: objective"
-        f" {r['start_score']:.4g} at the start gains -> {r['score']:.4g};",
-        f"# RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
+        f"# Tuned on {', '.join(s.name for s in scenarios)} (worst of them) with seed {args.seed} and"
+        f" {r['runs']} evaluations: objective {r['start_score']:.4g} at the start -> {r['score']:.4g};",
+        f"# worst scenario: RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
         f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
     ]
     gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
@@ -92,8 +92,10 @@ def main(argv=None) -> int:
     c.set_defaults(func=_compare)
     t = sub.add_parser("tune", help="search one controller's gains (same method for all)")
     t.add_argument("--controller", required=True, choices=list(CONTROLLERS))
-    t.add_argument("--scenario", required=True, help="scenario YAML or shipped name")
-    t.add_argument("--budget", type=int, default=120, help="closed-loop runs (default 120)")
+    t.add_argument("--scenario", action="append", required=True,
+                   help="scenario YAML or shipped name; repeat to tune for the worst of several")
+    t.add_argument("--budget", type=int, default=120,
+                   help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
     t.add_argument("--gains", action="append", default=[], help="start from these gains")
     t.add_argument("--out", required=True, help="gains YAML to write")

@@ -63,19 +63,34 @@ class Recorder:
         self.data = {"joint_states": [], "motor_torque_cmd": [], "reference": []}
         self.diagnostics = {}
 
-        def keep(topic, field):
-            def cb(msg):
-                st = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-                self.data[topic].append((st, time.monotonic(), list(getattr(msg, field))))
+        self._raw = {k: [] for k in self.data}
+
+        def keep(topic):
+            def cb(raw: bytes):  # serialized: deserialising 3 kHz of messages costs a core
+                self._raw[topic].append((time.monotonic(), raw))
             return cb
 
         if record:  # the 1 kHz topics; without them only diagnostics are read
-            for topic, field in (("joint_states", "position"), ("motor_torque_cmd", "effort"),
-                                 ("controller/reference", "position")):
-                self.node.create_subscription(JointState, topic, keep(topic.split("/")[-1], field), STREAM_SUB)
+            for topic in ("joint_states", "motor_torque_cmd", "controller/reference"):
+                self.node.create_subscription(JointState, topic, keep(topic.split("/")[-1]), STREAM_SUB,
+                                              raw=True)
+        self.JointState = JointState
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
         self.enable_client = self.node.create_client(SetBool, "controller/enable")
         self.SetBool = SetBool
+
+    def decode(self) -> dict:
+        """Turn what arrived since the last call into ``data[topic]``: (stamp s, receipt s, values)."""
+        from rclpy.serialization import deserialize_message
+
+        field = {"joint_states": "position", "motor_torque_cmd": "effort", "reference": "position"}
+        for topic, raws in self._raw.items():
+            for t_rx, raw in raws:
+                m = deserialize_message(raw, self.JointState)
+                st = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                self.data[topic].append((st, t_rx, list(getattr(m, field[topic]))))
+            raws.clear()
+        return self.data
 
     def _on_diag(self, msg):
         for s in msg.status:
@@ -120,6 +135,9 @@ def analyse(data: dict, t_from: float) -> dict:
     sel = t_r >= t_r[0] + t_from
     q_at = np.column_stack([np.interp(t_r, t_j, q[:, i]) for i in range(q.shape[1])])
     e = (q_d - q_at)[sel]
+    if not len(e):
+        raise RuntimeError(f"no reference after the first {t_from:g} s: the controller stopped running"
+                           f" ({len(ref)} references over {t_r[-1] - t_r[0]:.2f} s)")
     t_c = np.array([c[1] for c in cmd])
     span = t_c[-1] - t_c[0] if len(t_c) > 1 else np.nan
     t_js = np.array([r[1] for r in js])
@@ -144,7 +162,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     ctrl = start_node("controller", [cfg / "controller.yaml", *controller_params], extra)
     rec = Recorder()
     try:
-        if not rec.spin_for(30.0, until=lambda: len(rec.data["joint_states"]) > 50):
+        if not rec.spin_for(30.0, until=lambda: len(rec._raw["joint_states"]) > 50):
             raise RuntimeError("no joint_states from sim_plant within 30 s")
         for _ in range(20):  # the controller may not have matched joint_states yet
             ok, why = rec.enable(True)
@@ -153,6 +171,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
             rec.spin_for(0.5)
         else:
             raise RuntimeError(f"controller did not enable: {why}")
+        rec.decode()
+        for v in rec.data.values():
+            v.clear()
         print(f"running for {duration:g} s (domain {os.environ['ROS_DOMAIN_ID']}, loopback only)",
               file=sys.stderr)
         for k in range(int(duration)):
@@ -165,7 +186,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     finally:
         codes = {"controller": stop_node(ctrl), "sim_plant": stop_node(plant)}
         rec.close()
-    res = analyse(rec.data, t_from=min(duration / 2, 5.0))
+    if diag.get("mode") != "running":
+        print(f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}", file=sys.stderr)
+    res = analyse(rec.decode(), t_from=min(duration / 2, 5.0))
     summary = {k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz", "samples")}
     summary.update(duration_s=duration, controller_diagnostics=diag, sim_plant_diagnostics=plant_diag,
                    exit_codes=codes)

@@ -86,7 +86,8 @@ class Scenario:
 
     def make_actuator(self) -> Actuator:
         a = self.plant.get("actuator") or {}
-        return Actuator(self.torque_limit, a.get("mode", "none"), float(a.get("lag_s", 0.0)))
+        return Actuator(self.torque_limit, a.get("mode", "none"), float(a.get("lag_s", 0.0)),
+                        a.get("delay_steps", 1))
 
     def make_encoder(self) -> Encoder:
         s = self.sensors

@@ -45,16 +45,17 @@ class JointMap:
 
 
 def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: float,
-                timeout: float, last_stamp: float | None) -> tuple[np.ndarray, np.ndarray | None]:
-    """Validate one JointState; return ``(q, dq or None)`` for the configured joints.
+                timeout: float, last_stamp: float | None, effort=()) -> tuple:
+    """Validate one JointState; return ``(q, dq or None, effort or None)`` for the configured
+    joints (effort: the torque the drives report applied, N m).
 
     Raises ValueError with the cause: inconsistent lengths, missing joints, non-finite
     values, a stamp older than ``timeout`` s or in the future, or older than the last one.
     """
     n = len(names)
-    if len(position) != n or (len(velocity) not in (0, n)):
+    if len(position) != n or len(velocity) not in (0, n) or len(effort) not in (0, n):
         raise ValueError(f"inconsistent lengths: {n} names, {len(position)} positions, "
-                         f"{len(velocity)} velocities")
+                         f"{len(velocity)} velocities, {len(effort)} efforts")
     idx = jmap.index(names)
     age = now - stamp
     if not math.isfinite(stamp) or age > timeout:
@@ -71,7 +72,12 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
         dq = np.asarray(velocity, float)[idx]
         if not np.isfinite(dq).all():
             raise ValueError(f"non-finite velocity {dq.tolist()} for {jmap.joints}")
-    return q, dq
+    tau = None
+    if len(effort):
+        tau = np.asarray(effort, float)[idx]
+        if not np.isfinite(tau).all():
+            raise ValueError(f"non-finite effort {tau.tolist()} for {jmap.joints}")
+    return q, dq, tau
 
 
 class LoopStats:

@@ -23,6 +23,15 @@ class Sinusoids:
                    for c in components]
 
     def sample(self, t):
+        if isinstance(t, float):  # the 1 kHz loop's case: fewer, smaller numpy calls
+            q, dq, ddq = self.offset.copy(), np.zeros_like(self.offset), np.zeros_like(self.offset)
+            for a, w, phase in self._c:
+                arg = w * t + phase
+                s, aw = a * np.sin(arg), a * w
+                q += s
+                dq += aw * np.cos(arg)
+                ddq -= w * w * s
+            return q, dq, ddq
         t = np.asarray(t, float)[..., None]
         q, dq, ddq = self.offset + 0.0 * t, 0.0 * t, 0.0 * t
         for a, w, phase in self._c:
@@ -132,6 +141,8 @@ class BlendIn:
 
     def sample(self, t):
         q, dq, ddq = self.traj.sample(t)
+        if np.ndim(t) == 0 and t >= self.t0 + self.ramp:  # blended in: the trajectory itself
+            return q, dq, ddq
         u = np.clip((np.asarray(t, float) - self.t0) / self.ramp, 0.0, 1.0)[..., None]
         w = u**3 * (10 - 15 * u + 6 * u**2)
         dw = 30 * u**2 * (1 - u) ** 2 / self.ramp

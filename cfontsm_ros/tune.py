@@ -6,7 +6,9 @@ closed-loop runs of the scenario: the start point (the centre of the box, or the
 ``gain_files`` when given), then a scrambled Sobol design over the whole box for half the
 budget, then Nelder–Mead from the best point for the rest. Command and seed fix the result. The
 objective is ``mean RMSE (rad) + 1e-5 mean chattering (N m) + 0.1 saturated fraction`` and
-10 more for a diverged run. Non-searched gains (``tde_cutoff_hz``, ``torque_limit``) stay.
+10 more for a diverged run; given several scenarios, the worst of them (so gains that are good
+on one and fragile on another lose). Non-searched gains (``tde_cutoff_hz``, ``torque_limit``)
+stay.
 """
 
 from __future__ import annotations
@@ -71,21 +73,22 @@ class _Space:
         return np.clip(np.array(u), 0.0, 1.0)
 
 
-def tune(kind: str, scenario: Scenario, budget: int, seed: int, gain_files=()) -> dict:
-    """Search ``kind``'s gains on ``scenario`` with ``budget`` runs; return the best found."""
+def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_files=()) -> dict:
+    """Search ``kind``'s gains on ``scenarios`` with ``budget`` evaluations (each runs every
+    scenario once); return the best found, with the metrics of its worst scenario."""
     if budget < 4:
-        raise ValueError(f"budget must be at least 4 runs, got {budget}")
+        raise ValueError(f"budget must be at least 4 evaluations, got {budget}")
     space = _Space(kind)
     base = controller_gains(kind, gain_files)
-    window = scenario.metrics_window[1] - scenario.metrics_window[0]
     history = []
 
     def evaluate(u):
         if len(history) >= budget:
             return min(h[0] for h in history)  # budget spent: no more runs
         gains = space.to_gains(u, base)
-        m = run_one(scenario, kind, gains=gains)[1]
-        score = objective(m, window)
+        score, m = max(((objective(m, sc.metrics_window[1] - sc.metrics_window[0]), m)
+                        for sc in scenarios for m in [run_one(sc, kind, gains=gains)[1]]),
+                       key=lambda x: x[0])
         history.append((score, gains, m))
         best = min(h[0] for h in history)
         print(f"  {kind} run {len(history)}/{budget}: {score:.4g} (best {best:.4g})",

@@ -66,6 +66,9 @@ def test_actuator_limit_delay_lag():
     a = Actuator([2.0, 1.0], "delay")
     np.testing.assert_array_equal(a.apply([5.0, -0.5], 1e-3), [0.0, 0.0])
     np.testing.assert_array_equal(a.apply([0.0, 0.0], 1e-3), [2.0, -0.5])
+    two = Actuator([10.0, 10.0], "delay", delay_steps=2)
+    outs = [two.apply([float(k), 0.0], 1e-3)[0] for k in range(1, 5)]
+    assert outs == [0.0, 0.0, 1.0, 2.0]
     lag = Actuator([10.0, 10.0], "lag", lag_s=0.01)
     for _ in range(10):
         out = lag.apply([1.0, 1.0], 1e-3)

@@ -12,7 +12,7 @@ J = JointMap(["joint1", "joint2"])
 
 def check(names=("joint2", "joint1"), pos=(0.2, 0.1), vel=(2.0, 1.0), stamp=10.0, now=10.001,
           last=None):
-    return check_state(J, list(names), list(pos), list(vel), stamp, now, 0.02, last)
+    return check_state(J, list(names), list(pos), list(vel), stamp, now, 0.02, last)[:2]
 
 
 def test_matched_by_name_not_order():
@@ -43,6 +43,16 @@ def test_extra_joints_ignored_velocity_optional():
 def test_bad_states_name_the_cause(kwargs, words):
     with pytest.raises(ValueError, match=words):
         check(**kwargs)
+
+
+def test_effort_is_matched_and_checked():
+    q, dq, tau = check_state(J, ["joint2", "joint1"], [0.2, 0.1], [], 10.0, 10.001, 0.02, None,
+                             [5.0, 3.0])
+    np.testing.assert_array_equal(tau, [3.0, 5.0])
+    with pytest.raises(ValueError, match="non-finite effort"):
+        check_state(J, ["joint1", "joint2"], [0.1, 0.2], [], 10.0, 10.001, 0.02, None, [math.nan, 0])
+    with pytest.raises(ValueError, match="inconsistent"):
+        check_state(J, ["joint1", "joint2"], [0.1, 0.2], [], 10.0, 10.001, 0.02, None, [1.0])
 
 
 def test_duplicate_names_rejected():

@@ -160,31 +160,30 @@ class ControllerNode(Node):
         if self._autostart and self._mode == Mode.DISABLED:
             self._autostart = not self._enable()[0]
 
-    def _now(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
-
-    def _measure(self):
+    def _measure(self, now: float):
+        """The newest joint state, checked, at ROS time ``now`` (s)."""
         msg = self._latest
         if msg is None:
             raise ValueError("no joint_states received")
         stamp = _stamp(msg)
-        self._age = self._now() - stamp
-        q, dq = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, self._now(),
-                            self._timeout, self._last_stamp)
+        self._age = now - stamp
+        q, dq, effort = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, now,
+                                    self._timeout, self._last_stamp, msg.effort)
         self._last_stamp = stamp
-        return stamp, q, dq
+        return stamp, q, dq, effort
 
     def _enable(self) -> tuple[bool, str]:
         try:
-            _, q, _ = self._measure()
+            q = self._measure(self.get_clock().now().nanoseconds * 1e-9)[1]
         except ValueError as exc:
             return False, f"not enabled: {exc}"
         values = self._values()
         ref = Sinusoids([dict(amplitude=values["reference.amplitude"], frequency_hz=values["reference.frequency_hz"],
                               phase=values["reference.phase"])], values["reference.offset"], self.n)
-        self._t_enable = STEADY.now().nanoseconds * 1e-9
+        self._t_enable = time.perf_counter()  # the reference's time base (steady)
         self._reference = BlendIn(ref, q, 0.0, values["reference.ramp_s"])
         self._ctrl.reset()
+        self._periods = 0
         self._mode, self._cause = Mode.RUNNING, ""
         self.get_logger().info(f"enabled ({self._kind}) at q = {np.round(q, 4).tolist()}")
         return True, "running"
@@ -204,7 +203,7 @@ class ControllerNode(Node):
             return
         try:
             idx = JointMap(self.joints).index(msg.joint_names)
-            t_now = STEADY.now().nanoseconds * 1e-9 - self._t_enable
+            t_now = time.perf_counter() - self._t_enable
             times = [t_now + p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
             pos = np.array([np.asarray(p.positions, float)[idx] for p in msg.points])
             if not (len(times) and np.isfinite(pos).all()):
@@ -221,32 +220,38 @@ class ControllerNode(Node):
 
     def _tick(self) -> None:
         start = time.perf_counter()
-        tau = self._zero
+        now_ns = self.get_clock().now().nanoseconds
+        tau, latency = self._zero, math.nan
         ctrl = self._ctrl
-        latency = math.nan
         if self._mode == Mode.RUNNING:
             try:
-                stamp, q, dq = self._measure()
-                t = STEADY.now().nanoseconds * 1e-9 - self._t_enable
+                # effort = torque the plant applied at the sample: TDE's tau(t - L)
+                stamp, q, dq, applied = self._measure(now_ns * 1e-9)
+                t = start - self._t_enable
                 q_d, dq_d, ddq_d = self._reference.sample(t)
-                tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq).tolist()
+                # The law's memories count periods: after a late tick, advance them over the
+                # periods that passed (inputs held, up to 5), so controller time stays wall time.
+                due = int(t * self.rate_hz) - self._periods
+                steps = min(max(due, 1), 5)
+                for _ in range(steps - 1):
+                    ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+                self._periods = self._periods + steps if due <= 5 else int(t * self.rate_hz)
+                tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
                 self._saturated_ticks += bool(ctrl.saturated.any())
                 self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
                 sig = ctrl.signals
                 self._state.data = np.concatenate([sig.get(k, self._zero) for k in SIGNALS]).tolist()
+                latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
                 tau = self._zero
         ready = time.perf_counter()
-        now_ns = self.get_clock().now().nanoseconds
-        if tau is not self._zero:
-            latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
-        now = Time(nanoseconds=now_ns).to_msg()
-        self._cmd.header.stamp = now
+        stamp_msg = Time(nanoseconds=now_ns).to_msg()
+        self._cmd.header.stamp = stamp_msg
         self._cmd.effort = tau
         self._pub_cmd.publish(self._cmd)
         if tau is not self._zero:
-            self._ref.header.stamp = now
+            self._ref.header.stamp = stamp_msg
             self._pub_ref.publish(self._ref)
             self._pub_state.publish(self._state)
         self._stats.tick(start, ready, time.perf_counter(), latency)

@@ -15,6 +15,7 @@ import time
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -75,6 +76,7 @@ class SimPlantNode(Node):
         self.actuator.reset()
         self._applied = np.zeros(2)
         self._t0, self._steps, self._dropped = time.perf_counter(), 0, 0
+        self._ros_t0 = self.get_clock().now().nanoseconds
 
     def _on_reset(self, request, response):
         self._reset()
@@ -106,22 +108,27 @@ class SimPlantNode(Node):
 
     def _tick(self) -> None:
         """Advance the plant to the wall clock: the real arm does not wait for a late tick,
-        so a late tick steps twice (up to 5 steps; beyond that the lag is dropped)."""
+        so a late tick steps twice (up to 5 steps; a longer lag is dropped), and a tick that
+        comes early does nothing."""
         start = time.perf_counter()
         due = int((start - self._t0) / self.dt) - self._steps
+        if due <= 0:
+            return
         if due > 5:
             self._dropped += due - 5
             self._steps += due - 5
             due = 5
         tau = self._command()
         self._zero_ticks += bool(self._cause)
-        for _ in range(max(due, 1)):
+        for _ in range(due):
             self._applied = self.actuator.apply(tau, self.dt)
             self.plant.step(self._applied, self.dt)
-        self._steps += max(due, 1)
-        q = self.encoder.measure(self.plant.q, self.dt)
+        self._steps += due
+        q = self.encoder.measure(self.plant.q, due * self.dt)
         m = self._msg
-        m.header.stamp = self.get_clock().now().to_msg()
+        # stamped with the time the sample stands for (plant time on the ROS clock), as a
+        # drive stamps its sample, not when the callback happened to run
+        m.header.stamp = Time(nanoseconds=self._ros_t0 + int(self._steps * self.dt * 1e9)).to_msg()
         m.position, m.velocity, m.effort = q.tolist(), self.encoder.velocity().tolist(), self._applied.tolist()
         ready = time.perf_counter()
         self._pub.publish(m)

@@ -10,7 +10,7 @@ plant:
   friction_scale: 1.0   # times Fc and Fv
   inertia_scale: 1.0    # times link masses, link inertias and J
   torque_limit: [20.0, 10.0]   # N m, actuator and every controller
-  actuator: {mode: delay}      # none | delay (one period, as in the ROS loop) | lag (with lag_s)
+  actuator: {mode: delay}      # none | delay (delay_steps periods, default 1, as in the ROS loop) | lag (lag_s)
 disturbance:
   sinusoids:
     - {amplitude: [0.3, 0.1], frequency_hz: 0.7, phase: 0.0}   # N m
