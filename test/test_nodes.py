@@ -206,11 +206,19 @@ def test_parameter_sets_like_ros2_param_set(rec, nodes):
 
 
 def test_bad_parameter_file_refuses_to_start(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from cfontsm_ros.demo import ros_env
+
     f = tmp_path / "bad.yaml"
     f.write_text("controller:\n  ros__parameters:\n    cfontsm:\n      gamma: [1.5, 0.5]\n")
-    p = start_node("controller", [f])
-    out, _ = p.communicate(timeout=60)
-    assert p.returncode == 1 and "cfontsm.gamma[0]" in out, out
+    exe = Path(sys.executable).with_name("controller")  # the pip-installed console script
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "cfontsm_ros.nodes.controller"]
+    p = subprocess.run(cmd + ["--ros-args", "--params-file", str(f), "-p", "autostart:=true"],
+                       env=ros_env(), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1 and "cfontsm.gamma[0]" in p.stderr, p.stderr
     f.write_text("controller:\n  ros__parameters:\n    rate_hz: fast\n")
     p = start_node("controller", [f])
     out, _ = p.communicate(timeout=60)

@@ -48,3 +48,14 @@ def test_config_files_are_ros_parameter_files():
     for kind in CONTROLLERS:
         gains = yaml.safe_load((ROOT / "config" / "gains" / f"{kind}.yaml").read_text())
         assert set(gains["controller"]["ros__parameters"]) == {kind}
+
+
+def test_launch_files_compile_and_name_installed_executables():
+    import py_compile
+    import re
+
+    setup = (ROOT / "setup.py").read_text()
+    for f in (ROOT / "launch").glob("*.launch.py"):
+        py_compile.compile(str(f), doraise=True)
+        for exe in re.findall(r'executable="(\w+)"', f.read_text()):
+            assert f'"{exe} = ' in setup or exe == "bridge", (f.name, exe)  # bridge: its own issue

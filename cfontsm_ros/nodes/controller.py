@@ -81,7 +81,6 @@ class ControllerNode(Node):
         self._mode, self._cause = Mode.DISABLED, ""
         self._reference = None
         self._t_enable = 0.0
-        self._q_d = np.zeros(self.n)
         self._zero = [0.0] * self.n
         self._stats = LoopStats(1.0 / self.rate_hz)
         self._saturated_ticks = 0
