@@ -66,7 +66,7 @@ def _tune(args) -> int:
 def _demo(args) -> int:
     from .demo import demo
 
-    demo(args.duration, args.json, args.out, args.params, args.controller)
+    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout)
     return 0
 
 
@@ -79,6 +79,9 @@ def main(argv=None) -> int:
     d.add_argument("--controller", choices=list(CONTROLLERS), help="controller_type (default: config)")
     d.add_argument("--params", action="append", default=[], help="extra controller parameter file")
     d.add_argument("--out", default="demo_out", help="directory for the plots (default demo_out)")
+    d.add_argument("--state-timeout", type=float, default=0.05,
+                   help="controller state_timeout, s (default 0.05: a shared VM can stall a process"
+                        " for 20 ms; on the arm keep the node's 0.02)")
     d.add_argument("--json", help="write the summary to this JSON file")
     d.set_defaults(func=_demo)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")

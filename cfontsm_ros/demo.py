@@ -154,11 +154,13 @@ def analyse(data: dict, t_from: float) -> dict:
 
 
 def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
-         controller_type: str | None = None) -> dict:
+         controller_type: str | None = None, state_timeout: float = 0.05) -> dict:
     ros_env()
     cfg = config_dir()
     plant = start_node("sim_plant", [cfg / "sim_plant.yaml"])
-    extra = [f"controller_type:={controller_type}"] if controller_type else []
+    extra = [f"state_timeout:={state_timeout}"]
+    if controller_type:
+        extra.append(f"controller_type:={controller_type}")
     ctrl = start_node("controller", [cfg / "controller.yaml", *controller_params], extra)
     rec = Recorder()
     try:

@@ -46,7 +46,7 @@ def nodes():
 
 
 def clear(rec):
-    for v in rec.data.values():
+    for v in (*rec.data.values(), *rec._raw.values()):
         v.clear()
     rec.diagnostics.clear()
 
@@ -74,28 +74,29 @@ def diag(rec, name="controller: loop"):
 def start_loop(rec, nodes, run=True):
     """sim_plant and controller up, joint states flowing, the controller enabled if ``run``."""
     plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    ctrl = nodes("controller", [CFG / "controller.yaml"])
+    # 50 ms: this shared 2-core machine can stall a process for over 20 ms
+    ctrl = nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.05"])
     clear(rec)
-    wait_for(rec, lambda: len(rec.data["joint_states"]) > 50, 30, "joint_states")
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     if run:
         enable(rec)
     return plant, ctrl
 
 
 def last_cmd(rec):
-    return rec.data["motor_torque_cmd"][-1][2] if rec.data["motor_torque_cmd"] else None
+    return rec.decode()["motor_torque_cmd"][-1][2] if rec.decode()["motor_torque_cmd"] else None
 
 
 def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
     start_loop(rec, nodes)
     clear(rec)
     rec.spin_for(8.0)
-    res = analyse(rec.data, t_from=4.0)
+    res = analyse(rec.decode(), t_from=4.0)
     assert max(res["rmse"]) < 0.02, res["rmse"]            # rad; the reference swings 0.5 rad
     assert 500 < res["command_rate_hz"] < 1100, res["command_rate_hz"]
     d = diag(rec)
     assert d["mode"] == "running" and d["level"] in (0, 1), d
-    cmds = np.array([c[2] for c in rec.data["motor_torque_cmd"]])
+    cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
     assert np.isfinite(cmds).all() and np.abs(cmds).max() > 0.1
 
 
@@ -154,7 +155,7 @@ def test_bad_joint_state_faults_without_non_finite_command(rec, nodes, bad, caus
         while time.monotonic() < end and not ok:  # enable on good states
             send(good)
             rec.spin_for(0.01)
-            if len(rec.data["motor_torque_cmd"]) > 5:
+            if len(rec.decode()["motor_torque_cmd"]) > 5:
                 ok, _ = rec.enable(True, timeout=2.0)
         assert ok
         for _ in range(30):
@@ -166,7 +167,7 @@ def test_bad_joint_state_faults_without_non_finite_command(rec, nodes, bad, caus
         wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque")
         d = diag(rec)
         assert d["mode"] == "fault" and cause in d["cause"], d
-        cmds = np.array([c[2] for c in rec.data["motor_torque_cmd"]])
+        cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
         assert np.isfinite(cmds).all()
     finally:
         rec.node.destroy_publisher(pub)
