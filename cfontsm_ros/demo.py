@@ -63,11 +63,12 @@ class Recorder:
         self.data = {"joint_states": [], "motor_torque_cmd": [], "reference": []}
         self.diagnostics = {}
 
-        self._raw = {k: [] for k in self.data}
+        self.raw = {k: [] for k in self.data}
+        self.applied = None
 
         def keep(topic):
             def cb(raw: bytes):  # serialized: deserialising 3 kHz of messages costs a core
-                self._raw[topic].append((time.monotonic(), raw))
+                self.raw[topic].append((time.monotonic(), raw))
             return cb
 
         if record:  # the 1 kHz topics; without them only diagnostics are read
@@ -84,11 +85,13 @@ class Recorder:
         from rclpy.serialization import deserialize_message
 
         field = {"joint_states": "position", "motor_torque_cmd": "effort", "reference": "position"}
-        for topic, raws in self._raw.items():
+        for topic, raws in self.raw.items():
             for t_rx, raw in raws:
                 m = deserialize_message(raw, self.JointState)
                 st = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
                 self.data[topic].append((st, t_rx, list(getattr(m, field[topic]))))
+                if topic == "joint_states":
+                    self.applied = list(m.effort)  # the newest torque the plant applied
             raws.clear()
         return self.data
 
@@ -164,7 +167,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     ctrl = start_node("controller", [cfg / "controller.yaml", *controller_params], extra)
     rec = Recorder()
     try:
-        if not rec.spin_for(30.0, until=lambda: len(rec._raw["joint_states"]) > 50):
+        if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
             raise RuntimeError("no joint_states from sim_plant within 30 s")
         for _ in range(20):  # the controller may not have matched joint_states yet
             ok, why = rec.enable(True)

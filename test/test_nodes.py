@@ -46,7 +46,7 @@ def nodes():
 
 
 def clear(rec):
-    for v in (*rec.data.values(), *rec._raw.values()):
+    for v in (*rec.data.values(), *rec.raw.values()):
         v.clear()
     rec.diagnostics.clear()
 
@@ -243,3 +243,60 @@ def test_enable_disable_and_clean_shutdown(rec, nodes):
     assert stop_node(ctrl) == 0
     rec.spin_for(0.5)
     assert last_cmd(rec) == [0.0, 0.0]  # its last word was zero torque
+
+
+def test_joint_trajectory_is_followed(rec, nodes):
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    start_loop(rec, nodes)
+    pub = rec.node.create_publisher(JointTrajectory, "controller/joint_trajectory", 10)
+    try:
+        rec.spin_for(1.0)
+        goal = [-0.8, 0.5]
+        msg = JointTrajectory(joint_names=["joint2", "joint1"], points=[  # by name, not order
+            JointTrajectoryPoint(positions=[goal[1], goal[0]], time_from_start=Duration(sec=1))])
+        for _ in range(5):  # the subscription may take a moment to match
+            pub.publish(msg)
+            rec.spin_for(0.1)
+        rec.spin_for(2.0)
+        ref = rec.decode()["reference"][-1][2]
+        np.testing.assert_allclose(ref, goal, atol=1e-9)
+        clear(rec)
+        rec.spin_for(1.0)
+        q = np.array(rec.decode()["joint_states"][-1][2])
+        assert np.max(np.abs(q - goal)) < 0.02, q
+    finally:
+        rec.node.destroy_publisher(pub)
+
+
+def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
+    from rclpy.duration import Duration
+    from sensor_msgs.msg import JointState
+
+    from cfontsm_ros.nodes.common import STREAM_PUB
+
+    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    pub = rec.node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
+
+    def applied_after(cmd, age=0.0):
+        """Send ``cmd`` for 0.4 s; the torque the plant reports applied afterwards."""
+        for _ in range(40):
+            msg = JointState(**cmd)
+            msg.header.stamp = (rec.node.get_clock().now() - Duration(nanoseconds=int(age * 1e9))).to_msg()
+            pub.publish(msg)
+            rec.spin_for(0.01)
+        rec.decode()
+        return rec.applied
+
+    try:
+        wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+        good = dict(name=["joint2", "joint1"], effort=[0.5, 1.0])
+        assert applied_after(good) == [1.0, 0.5]  # matched by name
+        for bad in (dict(good, effort=[math.nan, 1.0]), dict(good, name=["joint2", "wrist"]),
+                    dict(good, effort=[1.0])):
+            assert applied_after(bad) == [0.0, 0.0], bad
+        assert applied_after(good, age=0.5) == [0.0, 0.0]  # 500 ms old: stale
+        assert "old" in diag(rec, "sim_plant: plant")["command"]
+    finally:
+        rec.node.destroy_publisher(pub)
