@@ -64,19 +64,16 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
         raise ValueError(f"joint state stamp {-age * 1e3:.1f} ms in the future")
     if last_stamp is not None and stamp < last_stamp:
         raise ValueError(f"joint state stamp went back by {(last_stamp - stamp) * 1e3:.3f} ms")
-    q = np.asarray(position, float)[idx]
-    if not np.isfinite(q).all():
-        raise ValueError(f"non-finite position {q.tolist()} for {jmap.joints}")
-    dq = None
-    if len(velocity):
-        dq = np.asarray(velocity, float)[idx]
-        if not np.isfinite(dq).all():
-            raise ValueError(f"non-finite velocity {dq.tolist()} for {jmap.joints}")
-    tau = None
-    if len(effort):
-        tau = np.asarray(effort, float)[idx]
-        if not np.isfinite(tau).all():
-            raise ValueError(f"non-finite effort {tau.tolist()} for {jmap.joints}")
+    fields = [(k, r) for k, r in (("position", position), ("velocity", velocity), ("effort", effort))
+              if len(r)]
+    v = np.array([r for _, r in fields], dtype=float)[:, idx]  # one conversion, one check
+    if not math.isfinite(v.sum()):
+        for (name, _), row in zip(fields, v):
+            if not np.isfinite(row).all():
+                raise ValueError(f"non-finite {name} {row.tolist()} for {jmap.joints}")
+    q = v[0]
+    dq = v[1] if len(velocity) else None
+    tau = v[-1] if len(effort) else None
     return q, dq, tau
 
 

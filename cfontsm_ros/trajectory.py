@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -21,17 +22,21 @@ class Sinusoids:
                     2 * np.pi * np.broadcast_to(np.asarray(c["frequency_hz"], float), (n,)),
                     np.broadcast_to(np.asarray(c.get("phase", 0.0), float), (n,)))
                    for c in components]
+        self._offset = self.offset.tolist()
+        self._scalar = [(a.tolist(), w.tolist(), p.tolist()) for a, w, p in self._c]
 
     def sample(self, t):
-        if isinstance(t, float):  # the 1 kHz loop's case: fewer, smaller numpy calls
-            q, dq, ddq = self.offset.copy(), np.zeros_like(self.offset), np.zeros_like(self.offset)
-            for a, w, phase in self._c:
-                arg = w * t + phase
-                s, aw = a * np.sin(arg), a * w
-                q += s
-                dq += aw * np.cos(arg)
-                ddq -= w * w * s
-            return q, dq, ddq
+        if isinstance(t, float):  # the 1 kHz loop's case: plain floats beat numpy at this size
+            n = len(self._offset)
+            q, dq, ddq = list(self._offset), [0.0] * n, [0.0] * n
+            for a, w, phase in self._scalar:
+                for j in range(n):
+                    arg = w[j] * t + phase[j]
+                    s = a[j] * math.sin(arg)
+                    q[j] += s
+                    dq[j] += a[j] * w[j] * math.cos(arg)
+                    ddq[j] -= w[j] * w[j] * s
+            return np.array(q), np.array(dq), np.array(ddq)
         t = np.asarray(t, float)[..., None]
         q, dq, ddq = self.offset + 0.0 * t, 0.0 * t, 0.0 * t
         for a, w, phase in self._c:
