@@ -6,7 +6,8 @@
   <description>
     TDE-based continuous fractional-order nonsingular terminal sliding mode (CFONTSM) control
     for a 2-DoF cable-driven arm: a ROS-free control core (streaming fractional operators, TDE,
-    CFONTSM and baselines), plant models and an offline simulator.
+    CFONTSM and baselines), a cable-driven plant model with an offline comparison and tuner, and
+    the controller and sim_plant nodes.
   </description>
   <maintainer email="maintainers@cfontsm-ros.invalid">cfontsm_ros maintainers</maintainer>
   <license>Apache-2.0</license>
