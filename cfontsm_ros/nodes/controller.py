@@ -234,7 +234,7 @@ class ControllerNode(Node):
                 steps = min(max(due, 1), 5)
                 for _ in range(steps - 1):
                     ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
-                self._periods = self._periods + steps if due <= 5 else int(t * self.rate_hz)
+                self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
                 self._saturated_ticks += bool(ctrl.saturated.any())
                 self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
