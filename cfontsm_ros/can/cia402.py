@@ -90,3 +90,34 @@ def torque_to_permille(torque_nm: float, rated_mnm: int) -> tuple[int, bool]:
 def permille_to_torque(value: int, rated_mnm: int) -> float:
     """0x6077 torque actual (per mille of rated) in N m."""
     return value * rated_mnm / 1e6
+
+
+# -- the drive's side (for the drive emulator) ---------------------------------------------
+_STATUS_VALUE = {State.NOT_READY: 0x00, State.SWITCH_ON_DISABLED: 0x40, State.READY_TO_SWITCH_ON: 0x31,
+                 State.SWITCHED_ON: 0x33, State.OPERATION_ENABLED: 0x37, State.QUICK_STOP_ACTIVE: 0x17,
+                 State.FAULT_REACTION_ACTIVE: 0x0F, State.FAULT: 0x08}
+REMOTE = 0x0200  # statusword bit 9: the drive follows the controlword
+
+
+def statusword(st: State) -> int:
+    """The statusword a drive reports in a state (voltage-enabled bit where it applies)."""
+    return _STATUS_VALUE[st] | REMOTE
+
+
+def drive_transition(current: State, controlword: int, last_controlword: int) -> State:
+    """The state a drive moves to on a controlword (CiA 402 transitions 2-12, 15)."""
+    if current in (State.FAULT, State.FAULT_REACTION_ACTIVE):
+        rising = controlword & FAULT_RESET and not last_controlword & FAULT_RESET
+        return State.SWITCH_ON_DISABLED if current is State.FAULT and rising else current
+    if controlword & 0x02 == 0:                       # disable voltage
+        return State.SWITCH_ON_DISABLED
+    if controlword & 0x04 == 0:                       # quick stop (ends disabled, no ramp here)
+        return State.SWITCH_ON_DISABLED
+    if controlword & 0x87 == SHUTDOWN:
+        return State.READY_TO_SWITCH_ON if current is not State.NOT_READY else current
+    if controlword & 0x8F == SWITCH_ON:
+        return State.SWITCHED_ON if current in (State.READY_TO_SWITCH_ON, State.OPERATION_ENABLED,
+                                                State.SWITCHED_ON) else current
+    if controlword & 0x8F == ENABLE_OPERATION:
+        return State.OPERATION_ENABLED if current in (State.SWITCHED_ON, State.OPERATION_ENABLED) else current
+    return current

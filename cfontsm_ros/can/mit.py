@@ -92,3 +92,16 @@ def pack_reply(r: MitRanges, motor_id: int, position: float, velocity: float,
     v = to_uint(velocity, *r.velocity, 12)[0]
     t = to_uint(torque, *r.torque, 12)[0]
     return bytes([motor_id & 0xFF, p >> 8, p & 0xFF, v >> 4, ((v & 0xF) << 4) | (t >> 8), t & 0xFF])
+
+
+def unpack_command(r: MitRanges, data: bytes) -> tuple[float, float, float, float, float]:
+    """``(position, velocity, kp, kd, torque)`` from an 8-byte command (the motor's side)."""
+    if len(data) != 8:
+        raise ValueError(f"MIT command must have 8 data bytes, got {len(data)}")
+    p = (data[0] << 8) | data[1]
+    v = (data[2] << 4) | (data[3] >> 4)
+    kp = ((data[3] & 0xF) << 8) | data[4]
+    kd = (data[5] << 4) | (data[6] >> 4)
+    t = ((data[6] & 0xF) << 8) | data[7]
+    return (from_uint(p, *r.position, 16), from_uint(v, *r.velocity, 12), from_uint(kp, *r.kp, 12),
+            from_uint(kd, *r.kd, 12), from_uint(t, *r.torque, 12))

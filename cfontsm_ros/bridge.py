@@ -1,0 +1,183 @@
+"""The bridge's safety logic between joint torque commands and drives; no ROS here.
+
+Joint side in, motor side out: :meth:`Bridge.cycle` takes every feedback frame that arrived,
+checks the drives, the bus and the joint limits, and sends one cycle of motor torques, zero
+unless the bridge is running and the command is fresh. Faults latch: zero torque, drives
+disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s);
+command stamps and ages are the caller's (ROS) clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .can.drives import Drives
+from .can.transmission import Transmission
+from .supervisor import JointMap, Mode
+
+
+@dataclass
+class JointSample:
+    """Newest feedback on the joint side: rad, rad/s, N m; ``stamp`` is the bus timestamp (s)."""
+    q: np.ndarray
+    dq: np.ndarray
+    tau: np.ndarray
+    stamp: float
+
+
+class Bridge:
+    def __init__(self, drives: Drives, joints, transmission: Transmission, torque_limit,
+                 velocity_limit, position_lower, position_upper, command_timeout: float = 0.02,
+                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0):
+        """Limits are joint side, one per joint: N m, rad/s, rad."""
+        self.drives, self.tr = drives, transmission
+        self.jmap = JointMap(joints)
+        n = len(self.jmap.joints)
+        self.torque_limit = np.asarray(torque_limit, float)
+        self.velocity_limit = np.asarray(velocity_limit, float)
+        self.lower, self.upper = np.asarray(position_lower, float), np.asarray(position_upper, float)
+        for name, v in (("torque_limit", self.torque_limit), ("velocity_limit", self.velocity_limit),
+                        ("position_lower", self.lower), ("position_upper", self.upper)):
+            if v.shape != (n,) or not np.isfinite(v).all():
+                raise ValueError(f"{name} = {v.tolist()}: needs {n} finite values")
+        if (self.torque_limit <= 0).any() or (self.velocity_limit <= 0).any():
+            raise ValueError("torque_limit and velocity_limit must be > 0")
+        if (self.lower >= self.upper).any():
+            raise ValueError(f"position limits: lower {self.lower.tolist()} must be below upper {self.upper.tolist()}")
+        if len(drives.ids) != n or len(transmission.ratio) != n:
+            raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
+        self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
+        self.mode, self.cause = Mode.DISABLED, ""
+        self.command_issue = "no command yet"   # why the last cycle sent zero (not a fault)
+        self.zero_cycles = self.saturated_cycles = 0
+        self.saturated = np.zeros(n, bool)
+        self.last_torque = np.zeros(n)          # N m, motor side, as last sent
+        self._started: float | None = None   # first cycle: feedback ages count from there
+        self._enabled_at = math.inf
+        self.sample = JointSample(np.zeros(n), np.zeros(n), np.zeros(n), math.nan)
+
+    def start(self) -> None:
+        """Configure the drives (blocking); raises with the reason if they do not answer."""
+        self.drives.start()
+
+    # -- commands ---------------------------------------------------------------------------
+    def check_command(self, names, effort, stamp: float, now: float):
+        """Joint torques (N m) from a command message, or None with the reason in
+        ``command_issue``: stale (older than command_timeout), from the future, inconsistent,
+        unknown or missing joints, non-finite."""
+        try:
+            if len(effort) != len(names):
+                raise ValueError(f"command has {len(names)} names but {len(effort)} efforts")
+            unknown = [j for j in names if j not in self.jmap.joints]
+            if unknown:
+                raise ValueError(f"command names unknown joint(s) {unknown}")
+            age = now - stamp
+            if not math.isfinite(age) or age > self.command_timeout:
+                raise ValueError(f"command is stale: {age * 1e3:.1f} ms old (limit {self.command_timeout * 1e3:.0f} ms)")
+            if age < -self.command_timeout:
+                raise ValueError(f"command stamp {-age * 1e3:.1f} ms in the future")
+            tau = np.asarray(effort, float)[self.jmap.index(names)]
+            if not np.isfinite(tau).all():
+                raise ValueError(f"non-finite command {tau.tolist()}")
+        except ValueError as exc:
+            self.command_issue = str(exc)
+            return None
+        self.command_issue = ""
+        return tau
+
+    # -- the cycle --------------------------------------------------------------------------
+    def cycle(self, now: float, tau_joint) -> JointSample:
+        """One cycle: poll, check, send. ``tau_joint``: joint torques (N m) or None (zero)."""
+        d = self.drives
+        if self._started is None:
+            self._started = now
+        d.poll(now)
+        s = self.sample
+        s.q = self.tr.position_to_joint(d.position)
+        s.dq = self.tr.velocity_to_joint(d.velocity)
+        s.tau = self.tr.torque_to_joint(d.torque)
+        s.stamp = d.stamp
+        if self.mode is not Mode.FAULT:
+            cause = self._check(now, s)
+            if cause:
+                self.fault(cause)
+        torque = np.zeros(len(s.q))
+        if self.mode is Mode.RUNNING and tau_joint is not None:
+            limited = np.clip(tau_joint, -self.torque_limit, self.torque_limit)
+            self.saturated = limited != tau_joint
+            self.saturated_cycles += bool(self.saturated.any())
+            torque = self.tr.torque_to_motor(limited)
+            if not np.isfinite(torque).all():  # cannot happen after check_command; never send it
+                self.fault(f"non-finite motor torque {torque.tolist()}")
+                torque = np.zeros(len(s.q))
+        self.zero_cycles += not torque.any()
+        self.last_torque = torque
+        d.send(torque, enable=self.mode is Mode.RUNNING)
+        return s
+
+    def _check(self, now: float, s: JointSample) -> str:
+        d = self.drives
+        if d.bus_error:
+            return d.bus_error
+        for i, f in enumerate(d.faults):
+            if f:
+                return f
+        j = self.jmap.joints
+        for i, t in enumerate(d.received_at):
+            age = now - max(t, self._started)
+            if age > self.feedback_timeout:
+                return f"no feedback from drive {d.ids[i]} ({j[i]}) for {age * 1e3:.1f} ms (limit {self.feedback_timeout * 1e3:.0f} ms)"
+        if self.mode is Mode.RUNNING:
+            over = np.abs(s.dq) > self.velocity_limit
+            if over.any():
+                i = int(np.argmax(over))
+                return f"{j[i]} velocity {s.dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
+            if (outside := self._outside(s.q)):
+                return outside
+            if now - self._enabled_at > self.enable_timeout and not all(d.enabled()):
+                off = [f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e]
+                return f"drives not enabled {self.enable_timeout:g} s after enable ({', '.join(off)})"
+        return ""
+
+    def _outside(self, q: np.ndarray) -> str:
+        for i, name in enumerate(self.jmap.joints):
+            if not self.lower[i] <= q[i] <= self.upper[i]:
+                return f"{name} at {q[i]:.3f} rad outside its soft limits [{self.lower[i]:g}, {self.upper[i]:g}]"
+        return ""
+
+    # -- modes --------------------------------------------------------------------------------
+    def fault(self, cause: str) -> None:
+        if self.mode is not Mode.FAULT:
+            self.mode, self.cause = Mode.FAULT, cause
+
+    def enable(self, on: bool, now: float) -> tuple[bool, str]:
+        if not on:
+            if self.mode is Mode.RUNNING:
+                self.mode = Mode.DISABLED
+            return True, f"disabled ({self.mode.value})"
+        if self.mode is Mode.FAULT:
+            return False, f"in fault ({self.cause}): call reset_fault first"
+        if self.mode is Mode.RUNNING:
+            return True, "already running"
+        if not np.isfinite(self.sample.stamp):
+            return False, "no feedback from the drives yet"
+        if (outside := self._outside(self.sample.q)):
+            return False, f"{outside}: move it back inside while disabled"
+        self.mode, self._enabled_at = Mode.RUNNING, now
+        return True, "enabling the drives"
+
+    def reset_fault(self) -> tuple[bool, str]:
+        if self.mode is not Mode.FAULT:
+            return True, f"no fault ({self.mode.value})"
+        cause = self.cause
+        self.drives.reset_faults()
+        self.mode, self.cause = Mode.DISABLED, ""
+        return True, f"cleared: {cause}; call enable to run"
+
+    def stop(self) -> None:
+        """Zero torque and leave the enabled state (at shutdown); the caller closes the bus."""
+        self.mode = Mode.DISABLED
+        self.drives.stop()

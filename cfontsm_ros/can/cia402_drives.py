@@ -1,0 +1,275 @@
+"""CANopen CiA 402 drives in cyclic synchronous torque (CST) mode on a python-can bus.
+
+Start-up (blocking, through the ``canopen`` library): NMT pre-operational; SDO reads of the
+rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10, the interpolation period
+0x60C2, max torque 0x6072, the heartbeat period 0x1017; PDO maps; NMT operational. Then the
+receive thread stops and every cycle drains the bus itself, so nothing runs behind the cycle:
+
+- RPDO1 (0x200 + id, master to drive): controlword 0x6040 (U16), target torque 0x6071 (I16)
+- TPDO1 (0x180 + id, on every SYNC): statusword 0x6041 (U16), position actual 0x6064 (I32)
+- TPDO2 (0x280 + id, on every SYNC): velocity actual 0x606C (I32), torque actual 0x6077 (I16)
+- SYNC (0x080) once a cycle, after the RPDOs; EMCY (0x080 + id) and heartbeat (0x700 + id)
+
+The 402 state machine moves one step per cycle (:func:`cia402.next_controlword`). A drive
+fault or an EMCY is latched in ``faults`` until :meth:`reset_faults`, which also sends the
+fault-reset edge; the bridge never resets a drive fault on its own.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import time
+
+import can
+import canopen
+from canopen.objectdictionary import ODRecord, ODVariable, ObjectDictionary
+from canopen.objectdictionary import datatypes as dt
+import numpy as np
+
+from . import cia402
+from .cia402 import State
+from .drives import Drives
+
+RPDO1 = struct.Struct("<Hh")   # controlword, target torque (per mille of rated)
+TPDO1 = struct.Struct("<Hi")   # statusword, position actual (increments)
+TPDO2 = struct.Struct("<ih")   # velocity actual (drive units), torque actual (per mille)
+SYNC_ID = 0x080
+NMT_OPERATIONAL = 5
+
+
+def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
+    v = ODVariable(name, index, sub)
+    v.data_type, v.access_type, v.default, v.pdo_mappable = data_type, access, default, pdo
+    return v
+
+
+def _record(name, index, members, count_writable=False) -> ODRecord:
+    r = ODRecord(name, index)
+    for sub, (mname, data_type, default) in enumerate(members):
+        access = "rw" if sub or count_writable else "ro"
+        r.add_member(_var(mname, index, sub, data_type, access, default))
+    return r
+
+
+def object_dictionary(node_id: int) -> ObjectDictionary:
+    """The objects the bridge uses, as a generic CiA 402 drive has them. A vendor EDS
+    (``canopen.import_od``) can replace it; it must hold the same objects."""
+    od = ObjectDictionary()
+    od.node_id = node_id
+    for index, name, data_type, access, default, pdo in (
+            (0x1000, "Device type", dt.UNSIGNED32, "ro", 0x00020192, False),
+            (0x1001, "Error register", dt.UNSIGNED8, "ro", 0, False),
+            (0x1017, "Producer heartbeat time", dt.UNSIGNED16, "rw", 0, False),
+            (0x603F, "Error code", dt.UNSIGNED16, "ro", 0, False),
+            (cia402.CONTROLWORD, "Controlword", dt.UNSIGNED16, "rw", 0, True),
+            (cia402.STATUSWORD, "Statusword", dt.UNSIGNED16, "ro", 0, True),
+            (cia402.MODES_OF_OPERATION, "Modes of operation", dt.INTEGER8, "rw", 0, False),
+            (0x6061, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
+            (cia402.POSITION_ACTUAL, "Position actual value", dt.INTEGER32, "ro", 0, True),
+            (cia402.VELOCITY_ACTUAL, "Velocity actual value", dt.INTEGER32, "ro", 0, True),
+            (cia402.TARGET_TORQUE, "Target torque", dt.INTEGER16, "rw", 0, True),
+            (cia402.MAX_TORQUE, "Max torque", dt.UNSIGNED16, "rw", 1000, False),
+            (cia402.RATED_TORQUE, "Motor rated torque", dt.UNSIGNED32, "rw", 0, False),
+            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True)):
+        od.add_object(_var(name, index, 0, data_type, access, default, pdo))
+    od.add_object(_record("Interpolation time period", cia402.INTERPOLATION_PERIOD, (
+        ("Highest sub-index", dt.UNSIGNED8, 2), ("Interpolation time units", dt.UNSIGNED8, 1),
+        ("Interpolation time index", dt.INTEGER8, -3))))
+    for com, mapping, cob in ((0x1400, 0x1600, 0x200), (0x1800, 0x1A00, 0x180), (0x1801, 0x1A01, 0x280)):
+        kind = "RPDO" if com < 0x1800 else "TPDO"
+        no = (com & 0xFF) + 1
+        od.add_object(_record(f"{kind}{no} communication parameter", com, (
+            ("Highest sub-index", dt.UNSIGNED8, 2), ("COB-ID", dt.UNSIGNED32, cob + node_id),
+            ("Transmission type", dt.UNSIGNED8, 1))))
+        od.add_object(_record(f"{kind}{no} mapping parameter", mapping,
+                              [("Number of mapped objects", dt.UNSIGNED8, 0)]
+                              + [(f"Mapped object {k}", dt.UNSIGNED32, 0) for k in range(1, 9)],
+                              count_writable=True))
+    return od
+
+
+class Cia402Drives(Drives):
+    protocol = "cia402"
+
+    def __init__(self, bus: can.BusABC, node_ids, counts_per_rev, velocity_factor,
+                 torque_limit, rate_hz: float, heartbeat_ms: int = 100, eds: str = ""):
+        """``counts_per_rev``: position increments per motor turn; ``velocity_factor``: rad/s
+        per unit of 0x606C; ``torque_limit``: N m per motor, written to 0x6072 so the drive
+        enforces it too; ``eds``: a vendor EDS file, or empty for :func:`object_dictionary`."""
+        super().__init__(bus, node_ids)
+        n = len(self.ids)
+        self.rad_per_count = 2 * math.pi / np.asarray(counts_per_rev, float)
+        self.velocity_factor = np.asarray(velocity_factor, float)
+        self.torque_limit = np.asarray(torque_limit, float)
+        if self.rad_per_count.shape != (n,) or self.velocity_factor.shape != (n,) or self.torque_limit.shape != (n,):
+            raise ValueError("counts_per_rev, velocity_factor and torque_limit need one value per drive")
+        self.rate_hz, self.heartbeat_ms, self.eds = rate_hz, int(heartbeat_ms), eds
+        self.rated_mnm = [0] * n
+        self.network = canopen.Network(bus)
+        self.nodes = []
+        self._index = {}
+        self._known: set[int] = set()   # COB-IDs the cycle expects: TPDOs, EMCY, heartbeat
+        self._status = [None] * n          # newest statusword, None before the first TPDO1
+        self._cw = [cia402.DISABLE_VOLTAGE] * n
+        self._resetting = [False] * n
+        self.heartbeat_at = np.full(n, -math.inf)  # time.monotonic() of the newest heartbeat
+        self.nmt_state = [None] * n        # newest heartbeat state byte
+        self.last_emcy = [""] * n
+        self.heartbeat_timeout = 3e-3 * self.heartbeat_ms
+        self._now = self._started = -math.inf
+
+    # -- start-up ---------------------------------------------------------------------------
+    def start(self, sdo_timeout: float = 0.5) -> None:
+        net = self.network
+        net.notifier = can.Notifier(self.bus, net.listeners, 0.05)
+        try:
+            for i, nid in enumerate(self.ids):
+                od = canopen.import_od(self.eds, nid) if self.eds else object_dictionary(nid)
+                node = net.add_node(canopen.RemoteNode(nid, od))
+                node.sdo.RESPONSE_TIMEOUT = sdo_timeout
+                self.nodes.append(node)
+                self._configure(i, node)
+        except (canopen.SdoCommunicationError, canopen.SdoAbortedError) as exc:
+            raise RuntimeError(f"CiA 402 drive {nid}: start-up SDO failed: {exc}") from exc
+        finally:
+            net.notifier.stop(1.0)
+            net.notifier = None
+        for i, nid in enumerate(self.ids):
+            net.subscribe(0x180 + nid, self._on_tpdo1)
+            net.subscribe(0x280 + nid, self._on_tpdo2)
+            self.nodes[i].nmt.add_heartbeat_callback(lambda state, i=i: self._on_heartbeat(i, state))
+            self.nodes[i].emcy.add_callback(lambda e, i=i: self._on_emcy(i, e))
+            self._index[0x180 + nid] = self._index[0x280 + nid] = i
+            self._known |= {0x180 + nid, 0x280 + nid, 0x080 + nid, 0x700 + nid}
+            self.nodes[i].nmt.state = "OPERATIONAL"
+        self._started = time.monotonic()
+
+    def _configure(self, i: int, node) -> None:
+        node.nmt.state = "PRE-OPERATIONAL"
+        rated = node.sdo[cia402.RATED_TORQUE].raw
+        if rated <= 0:
+            raise RuntimeError(f"CiA 402 drive {node.id}: motor rated torque 0x6076 = {rated} mN m")
+        self.rated_mnm[i] = rated
+        node.sdo[cia402.MODES_OF_OPERATION].raw = cia402.MODE_CST
+        period_ms = round(1000.0 / self.rate_hz)
+        if period_ms >= 1:
+            node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = period_ms
+            node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = -3
+        node.sdo[cia402.MAX_TORQUE].raw = min(65535, round(self.torque_limit[i] * 1e6 / rated))
+        node.sdo[0x1017].raw = self.heartbeat_ms
+        for pdo, no, cob, objects in ((node.rpdo, 1, 0x200, (cia402.CONTROLWORD, cia402.TARGET_TORQUE)),
+                                      (node.tpdo, 1, 0x180, (cia402.STATUSWORD, cia402.POSITION_ACTUAL)),
+                                      (node.tpdo, 2, 0x280, (cia402.VELOCITY_ACTUAL, cia402.TORQUE_ACTUAL))):
+            m = pdo[no]
+            m.clear()
+            for index in objects:
+                m.add_variable(index)
+            m.cob_id, m.trans_type, m.enabled = cob + node.id, 1, True
+            m.save()
+            m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
+
+    # -- frames -----------------------------------------------------------------------------
+    def poll(self, now: float) -> None:
+        self._now = now
+        super().poll(now)
+        for i in range(len(self.ids)):
+            silent = now - max(self.heartbeat_at[i], self._started)
+            if self.heartbeat_ms and silent > self.heartbeat_timeout and not self.faults[i]:
+                self.faults[i] = f"drive {self.ids[i]}: no heartbeat for {silent * 1e3:.0f} ms"
+            sw = self._status[i]
+            if sw is None:
+                continue
+            st = _state(sw)
+            if self._resetting[i]:
+                if st not in (State.FAULT, State.FAULT_REACTION_ACTIVE):
+                    self._resetting[i] = False
+            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE) and not self.faults[i]:
+                self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){self.last_emcy[i] and ', ' + self.last_emcy[i]}"
+            elif st is None:
+                self.faults[i] = f"drive {self.ids[i]}: statusword 0x{sw:04X} is no CiA 402 state"
+
+    def _on_frame(self, msg: can.Message, now: float) -> None:
+        if msg.arbitration_id not in self._known:
+            self.unexpected_frames += 1
+            return
+        self.network.notify(msg.arbitration_id, msg.data, msg.timestamp)
+
+    def _on_tpdo1(self, cob_id, data, timestamp) -> None:
+        i = self._index[cob_id]
+        if len(data) != TPDO1.size:
+            self.unexpected_frames += 1
+            return
+        self._status[i], counts = TPDO1.unpack(data)
+        self.position[i] = counts * self.rad_per_count[i]
+
+    def _on_tpdo2(self, cob_id, data, timestamp) -> None:
+        i = self._index[cob_id]
+        if len(data) != TPDO2.size:
+            self.unexpected_frames += 1
+            return
+        vel, tq = TPDO2.unpack(data)
+        self.velocity[i] = vel * self.velocity_factor[i]
+        self.torque[i] = cia402.permille_to_torque(tq, self.rated_mnm[i])
+        self.received_at[i] = self._now   # a sample is complete with its second PDO
+        self.stamp = timestamp
+        self.frames_in[i] += 1
+
+    def _on_heartbeat(self, i: int, state: int) -> None:
+        self.heartbeat_at[i] = self._now
+        self.nmt_state[i] = state
+        if state != NMT_OPERATIONAL and not self.faults[i]:
+            names = {0: "boot-up", 4: "stopped", 127: "pre-operational"}
+            self.faults[i] = f"drive {self.ids[i]} left NMT operational ({names.get(state, state)})"
+
+    def _on_emcy(self, i: int, e) -> None:
+        if e.code & 0xFF00 == 0:  # error reset
+            return
+        self.last_emcy[i] = f"EMCY 0x{e.code:04X} {e.get_desc()} (register 0x{e.register:02X})"
+        self.faults[i] = f"drive {self.ids[i]}: {self.last_emcy[i]}"
+
+    # -- commands ---------------------------------------------------------------------------
+    def send(self, torque: np.ndarray, enable: bool) -> None:
+        for i, nid in enumerate(self.ids):
+            sw = self._status[i]
+            st = _state(sw) or State.NOT_READY
+            if self._resetting[i]:
+                cw = cia402.next_controlword(st, True, self._cw[i])
+            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE):
+                cw = cia402.DISABLE_VOLTAGE  # only reset_faults() resets a drive fault
+            else:
+                cw = cia402.next_controlword(st, enable, self._cw[i])
+            raw = 0
+            if enable and st is State.OPERATION_ENABLED:
+                raw = cia402.torque_to_permille(float(torque[i]), self.rated_mnm[i])[0]
+            self._cw[i] = cw
+            self._send(0x200 + nid, RPDO1.pack(cw, raw))
+        self._send(SYNC_ID, b"")
+
+    def enabled(self) -> list[bool]:
+        return [_state(sw) is State.OPERATION_ENABLED for sw in self._status]
+
+    def state(self, i: int) -> str:
+        sw = self._status[i]
+        if sw is None:
+            return "no statusword yet"
+        st = _state(sw)
+        return st.value if st else f"invalid statusword 0x{sw:04X}"
+
+    def reset_faults(self) -> None:
+        super().reset_faults()
+        self.last_emcy = [""] * len(self.ids)
+        self._resetting = [True] * len(self.ids)
+
+    def stop(self) -> None:
+        self.send(np.zeros(len(self.ids)), enable=False)
+
+
+def _state(statusword: int | None) -> State | None:
+    """The state a statusword reports; None before the first one or for an invalid one."""
+    if statusword is None:
+        return None
+    try:
+        return cia402.state(statusword)
+    except ValueError:
+        return None

@@ -1,0 +1,106 @@
+"""What the bridge needs of a set of drives on one python-can bus, whatever the protocol.
+
+A ``Drives`` object keeps the newest feedback of each drive (motor side: rad, rad/s, N m),
+when it arrived, and what went wrong: a drive-reported fault per drive, the last bus error.
+Each cycle the bridge calls :meth:`poll` (take every frame that has arrived, never block) and
+:meth:`send` (one cycle's commands). Protocols subclass it, as python-can's interfaces do
+``BusABC``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import can
+import numpy as np
+
+from .bus_load import frame_bits
+
+# SocketCAN error classes (linux/can/error.h), in the error frame's arbitration id
+_ERROR_CLASSES = ((0x001, "TX timeout"), (0x002, "lost arbitration"), (0x004, "controller problem"),
+                  (0x008, "protocol violation"), (0x010, "transceiver problem"), (0x020, "no ACK"),
+                  (0x040, "bus-off"), (0x080, "bus error"), (0x100, "controller restarted"))
+
+
+def describe_error_frame(msg: can.Message) -> str:
+    classes = [name for bit, name in _ERROR_CLASSES if msg.arbitration_id & bit]
+    return f"CAN error frame ({', '.join(classes) or 'unclassified'}, data {msg.data.hex(' ')})"
+
+
+class Drives:
+    """N drives, indexed 0..N-1 in the order of ``node_ids``."""
+
+    protocol = ""
+
+    def __init__(self, bus: can.BusABC, node_ids):
+        self.bus = bus
+        self.ids = [int(i) for i in node_ids]
+        if len(set(self.ids)) != len(self.ids):
+            raise ValueError(f"node ids must be distinct, got {self.ids}")
+        n = len(self.ids)
+        self.position = np.zeros(n)           # rad, motor side
+        self.velocity = np.zeros(n)           # rad/s, motor side
+        self.torque = np.zeros(n)             # N m, motor side, as the drive reports it
+        self.received_at = np.full(n, -math.inf)  # time.monotonic() of the newest feedback
+        self.stamp = math.nan                 # python-can timestamp of the newest feedback, s
+        self.frames_in = np.zeros(n, dtype=np.int64)
+        self.faults = [""] * n                # drive-reported fault, until reset_faults()
+        self.bus_error = ""                   # newest bus error, until reset_faults()
+        self.unexpected_frames = 0            # unknown ids or wrong lengths, ignored
+        self.bits = 0                         # bits on the wire sent and received, worst-case stuffing
+        self.frames_out = 0
+
+    # -- what a protocol provides ---------------------------------------------------------
+    def start(self) -> None:
+        """Configure the drives (may block, at start-up only); raise with the reason."""
+
+    def _on_frame(self, msg: can.Message, now: float) -> None:
+        raise NotImplementedError
+
+    def send(self, torque: np.ndarray, enable: bool) -> None:
+        """One cycle's commands: motor torques (N m, finite, already limited) applied only
+        where the drive is enabled; ``enable`` moves the drives towards enabled, or off."""
+        raise NotImplementedError
+
+    def enabled(self) -> list[bool]:
+        """Which drives apply torque now (motor mode, or operation enabled)."""
+        raise NotImplementedError
+
+    def state(self, i: int) -> str:
+        raise NotImplementedError
+
+    def stop(self) -> None:
+        """Zero torque and leave the enabled state, at shutdown."""
+        raise NotImplementedError
+
+    # -- shared ---------------------------------------------------------------------------
+    def poll(self, now: float) -> None:
+        """Take every frame that has arrived, without blocking. ``now`` is time.monotonic()."""
+        try:
+            while (msg := self.bus.recv(0.0)) is not None:
+                self.bits += frame_bits(min(msg.dlc, 8))
+                if msg.is_error_frame:
+                    self.bus_error = describe_error_frame(msg)
+                elif not msg.is_remote_frame:
+                    self._on_frame(msg, now)
+        except can.CanError as exc:
+            self.bus_error = f"python-can receive error: {exc}"
+
+    def _send(self, arbitration_id: int, data: bytes) -> None:
+        try:
+            self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
+            self.bits += frame_bits(len(data))
+            self.frames_out += 1
+        except can.CanError as exc:
+            self.bus_error = f"python-can send error on 0x{arbitration_id:03X}: {exc}"
+
+    def _feedback(self, i: int, position: float, velocity: float, torque: float,
+                  msg: can.Message, now: float) -> None:
+        self.position[i], self.velocity[i], self.torque[i] = position, velocity, torque
+        self.received_at[i] = now
+        self.stamp = msg.timestamp
+        self.frames_in[i] += 1
+
+    def reset_faults(self) -> None:
+        self.faults = [""] * len(self.ids)
+        self.bus_error = ""

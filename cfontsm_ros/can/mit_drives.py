@@ -1,0 +1,76 @@
+"""MIT-mode motors (mini-cheetah firmware, CubeMars AK series) on a python-can bus.
+
+A motor answers every frame it receives with one reply (its position, velocity, torque), so a
+cycle sends one command per motor and takes the replies in the next cycle's poll. Commands
+carry kp = kd = 0 and the torque as feed-forward. Outside motor mode a motor ignores the
+torque but still answers, so the bridge keeps polling with zero-torque commands while it is
+disabled. The reply's arbitration id is the master id (``reply_id``, 0 on most firmwares);
+its first byte names the motor.
+"""
+
+from __future__ import annotations
+
+import can
+import numpy as np
+
+from . import mit
+from .drives import Drives
+
+# modes of one motor as the bridge tracks them
+REST, ENTERING, MOTOR = "rest", "entering motor mode", "motor mode"
+
+
+class MitDrives(Drives):
+    protocol = "mit"
+
+    def __init__(self, bus: can.BusABC, node_ids, ranges, reply_id: int = 0):
+        super().__init__(bus, node_ids)
+        self.ranges = list(ranges)
+        if len(self.ranges) != len(self.ids):
+            raise ValueError(f"need one MIT range set per motor, got {len(self.ranges)} for {len(self.ids)}")
+        self.reply_id = int(reply_id)
+        self._index = {m: i for i, m in enumerate(self.ids)}
+        self._mode = [REST] * len(self.ids)
+        self.clamped = 0   # commands the range clamped (should stay 0: the bridge limits first)
+
+    def _on_frame(self, msg: can.Message, now: float) -> None:
+        i = self._index.get(msg.data[0]) if msg.dlc == 6 and msg.arbitration_id == self.reply_id else None
+        if i is None:
+            self.unexpected_frames += 1
+            return
+        _, p, v, t = mit.unpack_reply(self.ranges[i], msg.data)
+        self._feedback(i, p, v, t, msg, now)
+        if self._mode[i] == ENTERING:
+            self._mode[i] = MOTOR  # the motor answered the enter command
+
+    def send(self, torque: np.ndarray, enable: bool) -> None:
+        for i, motor in enumerate(self.ids):
+            if enable and self._mode[i] == REST:
+                self._send(motor, mit.ENTER_MOTOR_MODE)
+                self._mode[i] = ENTERING
+            elif not enable and self._mode[i] != REST:
+                self._send(motor, mit.pack_torque(self.ranges[i], 0.0)[0])
+                self._send(motor, mit.EXIT_MOTOR_MODE)
+                self._mode[i] = REST
+            else:
+                t = float(torque[i]) if enable and self._mode[i] == MOTOR else 0.0
+                data, clamped = mit.pack_torque(self.ranges[i], t)
+                self.clamped += clamped
+                self._send(motor, data)
+
+    def enabled(self) -> list[bool]:
+        return [m == MOTOR for m in self._mode]
+
+    def state(self, i: int) -> str:
+        return self._mode[i]
+
+    def set_zero(self) -> str:
+        """Make the present position each motor's zero; only outside motor mode."""
+        if any(m != REST for m in self._mode):
+            return "set_zero needs every motor out of motor mode (disable first)"
+        for motor in self.ids:
+            self._send(motor, mit.SET_ZERO)
+        return ""
+
+    def stop(self) -> None:
+        self.send(np.zeros(len(self.ids)), enable=False)

@@ -1,0 +1,281 @@
+"""Bridge + drive emulator on a python-can virtual bus, in one process, for both protocols:
+enable sequence, torque and feedback through direction/ratio/offset, and every fault path
+ending in zero torque."""
+
+import math
+import threading
+import time
+import uuid
+
+import can
+import numpy as np
+import pytest
+
+from cfontsm_ros.bridge import Bridge
+from cfontsm_ros.can import cia402, mit
+from cfontsm_ros.can.cia402_drives import Cia402Drives
+from cfontsm_ros.can.emulator import DriveEmulator, Faults
+from cfontsm_ros.can.mit_drives import MitDrives
+from cfontsm_ros.can.transmission import Transmission
+from cfontsm_ros.plant import reference_arm
+from cfontsm_ros.supervisor import Mode
+
+PROTOCOLS = ("mit", "cia402")
+IDS = [3, 7]
+RATED = [5000, 3000]      # mN m
+COUNTS = [16384, 8192]
+
+
+class Rig:
+    """Emulator in a thread, bridge cycled by the test at about 1 kHz."""
+
+    def __init__(self, protocol, faults=Faults(), **limits):
+        ch = uuid.uuid4().hex
+        self.buses = [can.Bus(interface="virtual", channel=ch) for _ in range(3)]
+        self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
+        self.emu = DriveEmulator(self.buses[1], protocol, IDS, self.tr, reference_arm(),
+                                 rated_torque_mnm=RATED, counts_per_rev=COUNTS, faults=faults)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set))
+        self._thread.start()
+        if protocol == "mit":
+            self.drives = MitDrives(self.buses[0], IDS, [mit.MitRanges()] * 2)
+        else:
+            self.drives = Cia402Drives(self.buses[0], IDS, COUNTS, [2 * math.pi / 60] * 2, [10.0, 5.0], 1000.0)
+        kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
+                  position_upper=[3.0, 3.0], feedback_timeout=0.05)
+        kw.update(limits)
+        self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
+        self.bridge.start()
+
+    def run(self, seconds, tau=None, until=None):
+        """Cycle for ``seconds`` (or until ``until(bridge)``); return the elapsed time."""
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < seconds:
+            self.bridge.cycle(time.monotonic(), None if tau is None else np.asarray(tau, float))
+            if until is not None and until(self.bridge):
+                break
+            time.sleep(0.0008)
+        return time.monotonic() - t0
+
+    def enable(self):
+        self.run(0.05)
+        ok, why = self.bridge.enable(True, time.monotonic())
+        assert ok, why
+        self.run(0.5, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()))
+        assert all(self.drives.enabled()), [self.drives.state(i) for i in range(2)]
+
+    def close(self):
+        self.bridge.stop()
+        time.sleep(0.02)
+        self._stop.set()
+        self._thread.join()
+        for b in self.buses:
+            b.shutdown()
+
+
+@pytest.fixture
+def rig(request):
+    made = []
+
+    def make(protocol, **kw):
+        made.append(Rig(protocol, **kw))
+        return made[-1]
+
+    yield make
+    for r in made:
+        r.close()
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_enable_sequence_and_start_up_configuration(rig, protocol):
+    r = rig(protocol)
+    assert r.bridge.mode is Mode.DISABLED
+    r.enable()
+    assert r.bridge.mode is Mode.RUNNING
+    if protocol == "cia402":
+        assert r.emu._state == [cia402.State.OPERATION_ENABLED] * 2
+        for i, node in enumerate(r.emu.nodes):
+            assert node.sdo[cia402.MODES_OF_OPERATION].raw == cia402.MODE_CST
+            assert node.sdo[cia402.MAX_TORQUE].raw == round([10.0, 5.0][i] * 1e6 / RATED[i])
+            assert r.emu.rpdo_mapping(i) == [0x60400010, 0x60710010]
+        assert r.drives.rated_mnm == RATED
+    else:
+        assert r.emu._motor_mode == [True, True]
+    ok, _ = r.bridge.enable(False, time.monotonic())
+    r.run(0.1)
+    assert ok and r.bridge.mode is Mode.DISABLED and not any(r.drives.enabled())
+    if protocol == "mit":
+        assert r.emu._motor_mode == [False, False]
+    else:
+        assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_torque_and_feedback_through_the_transmission(rig, protocol):
+    r = rig(protocol)
+    r.run(0.1)
+    # at rest: feedback is the plant's motor angle, with sign, ratio and offset undone
+    assert np.allclose(r.bridge.sample.q, r.emu.plant.th, atol=2e-3)
+    r.enable()
+    tau = np.array([2.0, -1.2])    # joint side, N m
+    r.run(0.03, tau=tau)
+    expected_motor = np.array([1 * 2.0 / 2.0, -1 * -1.2 / 3.0])   # direction tau / ratio
+    step = 36.0 / 4095 if protocol == "mit" else np.array(RATED) / 1e6
+    assert np.allclose(r.emu.tau_motor, expected_motor, atol=step)
+    assert np.allclose(r.bridge.sample.tau, tau, atol=3 * 3 * np.max(step))
+    assert np.allclose(r.bridge.sample.q, r.emu.plant.th, atol=0.02)
+    assert np.sign(r.bridge.sample.dq[0]) == 1.0        # positive joint torque, positive motion
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_torque_is_clamped_at_the_limit(rig, protocol):
+    r = rig(protocol, torque_limit=[1.0, 1.0])
+    r.enable()
+    r.run(0.02, tau=[50.0, -50.0])
+    assert np.allclose(r.bridge.last_torque, [1.0 / 2.0, 1.0 / 3.0])
+    assert r.bridge.saturated.all()
+
+
+def _until_fault(b):
+    return b.mode is Mode.FAULT
+
+
+def _assert_safe(r, cause_part, answering=True):
+    """Fault, zero torque going out, and drives that still answer out of their enabled state."""
+    b = r.bridge
+    assert b.mode is Mode.FAULT, b.cause
+    assert cause_part in b.cause
+    r.run(0.05, tau=[3.0, 3.0])              # commands keep coming: nothing goes out
+    assert not b.last_torque.any()
+    assert not answering or not any(r.drives.enabled())
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_drive_silent_faults_within_the_feedback_timeout(rig, protocol):
+    r = rig(protocol, faults=Faults(silent_at=0.6))
+    r.enable()
+    r.run(1.0, tau=[0.5, 0.0], until=lambda b: r.emu.silent)
+    took = r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    assert took < 0.05 + 0.25      # the timeout plus a stall of this shared machine
+    _assert_safe(r, "no feedback" if protocol == "mit" else "", answering=False)
+
+
+def test_cia402_emcy_faults_and_reset_brings_it_back(rig):
+    r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1))
+    r.enable()
+    r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "EMCY 0x2310")
+    assert "drive 7" in r.bridge.cause
+    ok, _ = r.bridge.enable(True, time.monotonic())
+    assert not ok                                   # no enable out of a fault
+    ok, msg = r.bridge.reset_fault()
+    assert ok, msg
+    r.run(0.1)
+    assert r.bridge.mode is Mode.DISABLED, r.bridge.cause
+    assert r.emu._state[1] is cia402.State.SWITCH_ON_DISABLED   # the reset edge reached it
+    r.enable()
+    r.run(0.05, tau=[0.5, 0.0])
+    assert r.bridge.mode is Mode.RUNNING and r.bridge.last_torque[0] > 0
+
+
+def test_mit_motor_fault_goes_silent_and_faults(rig):
+    r = rig("mit", faults=Faults(fault_at=0.4, fault_drive=0))
+    r.enable()
+    r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "no feedback from drive 3", answering=False)
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_error_frame_faults(rig, protocol):
+    r = rig(protocol)
+    r.enable()
+    r.buses[2].send(can.Message(arbitration_id=0x040, is_error_frame=True, data=bytes(8)))
+    r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "bus-off")
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_python_can_send_error_faults(rig, protocol):
+    r = rig(protocol)
+    r.enable()
+    real_send = r.buses[0].send
+
+    def broken(msg, timeout=None):
+        raise can.CanOperationError("Transmit buffer full")
+
+    r.buses[0].send = broken
+    r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
+    r.buses[0].send = real_send
+    _assert_safe(r, "python-can send error")
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_velocity_over_its_limit_cuts_torque(rig, protocol):
+    r = rig(protocol, velocity_limit=[1.0, 10.0])
+    r.enable()
+    r.run(2.0, tau=[10.0, 0.0], until=_until_fault)
+    _assert_safe(r, "joint1 velocity")
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_soft_position_limit_cuts_torque_and_blocks_enable(rig, protocol):
+    r = rig(protocol, position_upper=[-1.4, 3.0])   # the arm hangs at -pi/2
+    r.enable()
+    r.run(2.0, tau=[6.0, 0.0], until=_until_fault)
+    _assert_safe(r, "joint1 at")
+    r.bridge.reset_fault()          # still moving out: enable is refused while outside
+    r.run(0.01)
+    assert r.bridge._outside(r.bridge.sample.q)
+    ok, why = r.bridge.enable(True, time.monotonic())
+    assert not ok and "outside its soft limits" in why
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_malformed_frames_dropped_replies_and_latency_are_survived(rig, protocol):
+    r = rig(protocol, faults=Faults(malformed_hz=200.0, drop_fraction=0.1, latency=0.003, seed=2))
+    r.enable()
+    r.run(1.0, tau=[0.3, 0.0])
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause
+    assert r.drives.unexpected_frames > 50
+    assert r.bridge.last_torque[0] > 0
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_stop_leaves_the_drives_disabled(rig, protocol):
+    r = rig(protocol)
+    r.enable()
+    r.run(0.05, tau=[0.5, 0.0])
+    r.bridge.stop()
+    time.sleep(0.05)
+    if protocol == "mit":
+        assert r.emu._motor_mode == [False, False]
+    else:
+        assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2
+    assert not r.emu.tau_motor.any()
+
+
+def test_commands_checked_before_they_count(rig):
+    b = rig("mit").bridge
+    now = 100.0
+    assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now), [2.0, 1.0])
+    for names, effort, stamp, cause in (
+            (["joint1", "joint2"], [1.0, 2.0], now - 0.5, "stale"),
+            (["joint1", "joint2"], [1.0, 2.0], now + 0.5, "future"),
+            (["joint1", "joint2"], [1.0], now, "names but"),
+            (["joint1", "jointX"], [1.0, 2.0], now, "unknown joint"),
+            (["joint1"], [1.0], now, "missing"),
+            (["joint1", "joint2"], [math.nan, 2.0], now, "non-finite"),
+            (["joint1", "joint2"], [1.0, math.inf], now, "non-finite")):
+        assert b.check_command(names, effort, stamp, now) is None
+        assert cause in b.command_issue
+
+
+def test_cia402_start_up_fails_clearly_without_drives():
+    bus = can.Bus(interface="virtual", channel=uuid.uuid4().hex)
+    try:
+        d = Cia402Drives(bus, [5], [4096], [1.0], [1.0], 1000.0)
+        with pytest.raises(RuntimeError, match="drive 5: start-up SDO failed"):
+            d.start(sdo_timeout=0.05)
+    finally:
+        bus.shutdown()
