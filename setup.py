@@ -29,10 +29,12 @@ setup(
         (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
     ],
-    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6"],
+    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
+                      "python-can>=4.3", "canopen>=2.3"],
     extras_require={
         "ros": ROS,
-        "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py"],
+        "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py",
+                 "python-can-remote>=0.3"],
     },
     zip_safe=True,
     entry_points={"console_scripts": [

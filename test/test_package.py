@@ -28,13 +28,15 @@ def test_runtime_dependencies_declared_in_both_places():
     exec_deps = {e.text for e in pkg.findall("exec_depend")}
     setup = (ROOT / "setup.py").read_text()
     rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML",
-                     "python3-matplotlib": "matplotlib"}
+                     "python3-matplotlib": "matplotlib", "python3-can": "python-can",
+                     "python3-canopen": "canopen"}
     for rosdep, pip_name in rosdep_to_pip.items():
         assert rosdep in exec_deps and f'"{pip_name}' in setup
 
 
 def test_control_core_imports_no_ros():
-    code = ("import sys, cfontsm_ros.control, cfontsm_ros.plant, cfontsm_ros.sim; "
+    code = ("import sys, cfontsm_ros.control, cfontsm_ros.plant, cfontsm_ros.sim, cfontsm_ros.bridge, "
+            "cfontsm_ros.can.emulator, cfontsm_ros.can.mit_drives; "
             "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rcl_interfaces')]; "
             "sys.exit(1 if bad else 0)")
     assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
