@@ -41,5 +41,7 @@ setup(
         "cfontsm = cfontsm_ros.cli:main",
         "controller = cfontsm_ros.nodes.controller:main",
         "sim_plant = cfontsm_ros.nodes.sim_plant:main",
+        "bridge = cfontsm_ros.nodes.bridge:main",
+        "drive_emulator = cfontsm_ros.nodes.drive_emulator:main",
     ]},
 )

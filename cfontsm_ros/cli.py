@@ -66,7 +66,7 @@ def _tune(args) -> int:
 def _demo(args) -> int:
     from .demo import demo
 
-    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout)
+    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate)
     return 0
 
 
@@ -83,6 +83,8 @@ def main(argv=None) -> int:
                    help="controller state_timeout, s (default 0.05: a shared VM can stall a process"
                         " for 20 ms; on the arm keep the node's 0.02)")
     d.add_argument("--json", help="write the summary to this JSON file")
+    d.add_argument("--emulate", choices=["mit", "cia402"],
+                   help="instead of sim_plant: bridge + drive_emulator of this protocol on a loopback CAN bus")
     d.set_defaults(func=_demo)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
     c.add_argument("--scenario", action="append", required=True,

@@ -45,6 +45,41 @@ def stop_node(proc: subprocess.Popen, timeout: float = 10.0) -> int:
     return proc.returncode
 
 
+def start_can_server(timeout: float = 15.0) -> tuple[subprocess.Popen, str]:
+    """A python-can-remote server relaying a virtual CAN bus over a loopback websocket, so
+    separate processes share one bus; returns it and the channel clients connect to."""
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    proc = subprocess.Popen([sys.executable, "-m", "can_remote", "--interface", "virtual", "--channel",
+                             "cfontsm", "-H", "127.0.0.1", "-p", str(port)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            socket.create_connection(("127.0.0.1", port), 0.2).close()
+            return proc, f"ws://127.0.0.1:{port}/"
+        except OSError:
+            if proc.poll() is not None:
+                break
+            time.sleep(0.1)
+    proc.kill()
+    raise RuntimeError(f"python-can-remote server did not come up on port {port}")
+
+
+def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
+    """CAN server, drive_emulator and bridge for ``protocol`` (config/hardware_<protocol>.yaml)
+    on one remote bus; returns the processes, last first to stop."""
+    server, channel = start_can_server()
+    hw = config_dir() / f"hardware_{protocol}.yaml"
+    bus = ["can.interface:=remote", f"can.channel:={channel}"]
+    emulator = start_node("drive_emulator", [hw], bus + list(emulator_extra))
+    time.sleep(1.0)  # the drives are powered before the master starts
+    bridge = start_node("bridge", [hw], bus + list(extra))
+    return [bridge, emulator, server]
+
+
 class Recorder:
     """A node that records the demo's topics (stamps in s) and talks to the controller."""
 
@@ -77,7 +112,7 @@ class Recorder:
                                               raw=True)
         self.JointState = JointState
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
-        self.enable_client = self.node.create_client(SetBool, "controller/enable")
+        self._clients = {}
         self.SetBool = SetBool
 
     def decode(self) -> dict:
@@ -108,13 +143,20 @@ class Recorder:
                 return True
         return until is None
 
-    def enable(self, on: bool = True, timeout: float = 30.0) -> tuple[bool, str]:
-        if not self.enable_client.wait_for_service(timeout_sec=timeout):
-            return False, "controller/enable not available"
-        fut = self.enable_client.call_async(self.SetBool.Request(data=on))
+    def call(self, service: str, srv_type, request, timeout: float = 30.0) -> tuple[bool, str]:
+        """Call a service whose response has success and message (SetBool, Trigger)."""
+        client = self._clients.get(service)
+        if client is None:
+            client = self._clients[service] = self.node.create_client(srv_type, service)
+        if not client.wait_for_service(timeout_sec=timeout):
+            return False, f"{service} not available"
+        fut = client.call_async(request)
         self.spin_for(timeout, until=fut.done)
         res = fut.result()
         return (res.success, res.message) if res else (False, "no answer")
+
+    def enable(self, on: bool = True, timeout: float = 30.0, node: str = "controller") -> tuple[bool, str]:
+        return self.call(f"{node}/enable", self.SetBool, self.SetBool.Request(data=on), timeout)
 
     def close(self):
         self.node.destroy_node()
@@ -156,26 +198,41 @@ def analyse(data: dict, t_from: float) -> dict:
     }
 
 
+def _check_alive(names, procs) -> None:
+    dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
+            for n, p in zip(names, procs) if p.poll() is not None]
+    if dead:
+        raise RuntimeError("; ".join(dead))
+
+
 def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
-         controller_type: str | None = None, state_timeout: float = 0.05) -> dict:
+         controller_type: str | None = None, state_timeout: float = 0.05, emulate: str | None = None) -> dict:
+    """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller + bridge +
+    drive_emulator on a loopback CAN bus, and measure them from the topics."""
     ros_env()
     cfg = config_dir()
-    plant = start_node("sim_plant", [cfg / "sim_plant.yaml"])
+    procs = start_hardware(emulate) if emulate else [start_node("sim_plant", [cfg / "sim_plant.yaml"])]
+    names = ["bridge", "drive_emulator", "can_server"] if emulate else ["sim_plant"]
     extra = [f"state_timeout:={state_timeout}"]
     if controller_type:
         extra.append(f"controller_type:={controller_type}")
-    ctrl = start_node("controller", [cfg / "controller.yaml", *controller_params], extra)
+    procs.insert(0, start_node("controller", [cfg / "controller.yaml", *controller_params], extra))
+    names.insert(0, "controller")
     rec = Recorder()
     try:
         if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
-            raise RuntimeError("no joint_states from sim_plant within 30 s")
-        for _ in range(20):  # the controller may not have matched joint_states yet
-            ok, why = rec.enable(True)
-            if ok:
-                break
-            rec.spin_for(0.5)
-        else:
-            raise RuntimeError(f"controller did not enable: {why}")
+            _check_alive(names, procs)
+            raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
+        nodes = ["bridge", "controller"] if emulate else ["controller"]
+        for node in nodes:
+            for _ in range(20):  # a node may not have matched joint_states yet
+                _check_alive(names, procs)
+                ok, why = rec.enable(True, node=node, timeout=5.0)
+                if ok:
+                    break
+                rec.spin_for(0.5)
+            else:
+                raise RuntimeError(f"{node} did not enable: {why}")
         rec.decode()
         for v in rec.data.values():
             v.clear()
@@ -187,16 +244,16 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         rec.spin_for(duration - int(duration))
         rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
         diag = dict(rec.diagnostics.get("controller: loop", {}))
-        plant_diag = dict(rec.diagnostics.get("sim_plant: plant", {}))
+        plant_diag = dict(rec.diagnostics.get("bridge: bus" if emulate else "sim_plant: plant", {}))
     finally:
-        codes = {"controller": stop_node(ctrl), "sim_plant": stop_node(plant)}
+        codes = {name: stop_node(p) for name, p in zip(names, procs)}
         rec.close()
     if diag.get("mode") != "running":
         print(f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}", file=sys.stderr)
     res = analyse(rec.decode(), t_from=min(duration / 2, 5.0))
     summary = {k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz", "samples")}
-    summary.update(duration_s=duration, controller_diagnostics=diag, sim_plant_diagnostics=plant_diag,
-                   exit_codes=codes)
+    summary.update(duration_s=duration, controller_diagnostics=diag, exit_codes=codes,
+                   **{("bridge" if emulate else "sim_plant") + "_diagnostics": plant_diag})
     print(f"RMSE per joint: {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]}; max |e| "
           f"{[f'{1e3 * x:.3f} mrad' for x in res['max_abs_error']]} (after the first {min(duration / 2, 5.0):g} s)")
     print(f"motor_torque_cmd {res['command_rate_hz']:.1f} Hz, joint_states {res['joint_state_rate_hz']:.1f} Hz;"
@@ -209,7 +266,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         t = np.array(res["t"])
         run = Run(t, np.array(res["q"]), np.array(res["q_d"]), np.array(res["tau"]),
                   np.zeros((len(t), 2)), np.zeros((len(t), 2), bool), False)
-        paths = plot_runs(Path(plot_dir), "demo: controller + sim_plant over ROS 2", {"controller": run})
+        title = f"controller + bridge + {emulate} drive emulator" if emulate else "controller + sim_plant"
+        paths = plot_runs(Path(plot_dir), f"demo: {title} over ROS 2", {"controller": run})
         summary["plots"] = [str(p) for p in paths]
         print(f"plots: {', '.join(summary['plots'])}")
     if json_path:

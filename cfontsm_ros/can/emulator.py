@@ -4,8 +4,10 @@ The emulator answers the way the drives do, so bridge + emulator closes the loop
 arm does: MIT motors reply to every frame and apply ``kp (p_des - p) + kd (v_des - v) + t_ff``
 in motor mode; CiA 402 drives answer SDOs (a ``canopen.LocalNode`` each), follow NMT and the
 402 state machine, apply the target torque in operation enabled, and send their TPDOs on every
-SYNC and a heartbeat. The drives measure the motor side: the position they report is the
-plant's motor angle (``th``) through the transmission, not the link angle.
+SYNC and a heartbeat. With ``feedback="motor"`` the drives measure what a motor encoder sees,
+the plant's motor angle ``th`` through the transmission; with ``feedback="link"`` they report
+a joint-side encoder (as a dual-loop drive does), the link angle ``q`` scaled the same way,
+so one transmission setting serves both.
 
 Faults are injected by :class:`Faults`. Times are seconds since :meth:`DriveEmulator.start`.
 """
@@ -54,9 +56,13 @@ class DriveEmulator:
     def __init__(self, bus: can.BusABC, protocol: str, node_ids, transmission: Transmission,
                  plant: CableDrivenArm, q0=(-math.pi / 2, 0.0), rate_hz: float = 1000.0,
                  mit_ranges=None, mit_reply_id: int = 0, rated_torque_mnm=None,
-                 counts_per_rev=None, velocity_factor=None, faults: Faults = Faults()):
+                 counts_per_rev=None, velocity_factor=None, faults: Faults = Faults(),
+                 feedback: str = "motor"):
         if protocol not in ("mit", "cia402"):
             raise ValueError(f"protocol {protocol!r}: one of 'mit', 'cia402'")
+        if feedback not in ("motor", "link"):
+            raise ValueError(f"feedback {feedback!r}: one of 'motor', 'link'")
+        self._fb = 4 if feedback == "motor" else 0   # index of th or q in the plant state
         self.bus, self.protocol, self.ids = bus, protocol, [int(i) for i in node_ids]
         n = len(self.ids)
         self.tr, self.plant, self.q0, self.dt = transmission, plant, q0, 1.0 / rate_hz
@@ -121,8 +127,8 @@ class DriveEmulator:
         self._steps = max(self._steps, int(t / self.dt))
 
     def motor_state(self, i: int) -> tuple[float, float]:
-        """Motor position and velocity a drive measures (rad, rad/s, motor side)."""
-        th, dth = self.plant._x[4 + i], self.plant._x[6 + i]
+        """Position and velocity a drive reports (rad, rad/s, motor side)."""
+        th, dth = self.plant._x[self._fb + i], self.plant._x[self._fb + 2 + i]
         k = self.tr.direction[i] * self.tr.ratio[i]
         return k * th + self.tr.offset[i], k * dth
 

@@ -1,0 +1,189 @@
+"""``bridge`` node: motor drivers over CAN (python-can), MIT mode or CiA 402 CST.
+
+Each cycle of a steady timer at ``rate_hz`` it takes the feedback that arrived, publishes
+``joint_states`` (joint side: rad, rad/s, N m; stamped with the bus time of the newest
+feedback), takes the newest ``motor_torque_cmd`` if it is fresh, finite and names only known
+joints, limits it and sends it. Services ``~/enable`` (SetBool), ``~/reset_fault`` and, for
+MIT motors, ``~/set_zero`` (Trigger). Safety logic: :mod:`cfontsm_ros.bridge`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.time import Time
+from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool, Trigger
+
+from ..bridge import Bridge
+from ..can.cia402_drives import Cia402Drives
+from ..can.mit_drives import MitDrives
+from ..supervisor import LoopStats, Mode
+from .common import STEADY, STREAM_PUB, STREAM_SUB, declare_executor, descriptor, publish_diagnostics, run, status
+from .hardware import declare_hardware
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+class BridgeNode(Node):
+    def __init__(self):
+        super().__init__("bridge")
+        declare_executor(self)
+        hw = self.hw = declare_hardware(self)
+        n = len(hw.joints)
+
+        def p(name, value, doc, low=None, high=None, read_only=True):
+            return self.declare_parameter(name, value, descriptor(doc, low, high, read_only=read_only)).value
+
+        self.rate_hz = p("rate_hz", 1000.0, "cycle rate, Hz", 10.0, 5000.0)
+        limits = dict(torque_limit=p("torque_limit", [1.0] * n, "joint torque limit, N m"),
+                      velocity_limit=p("velocity_limit", [6.0] * n, "joint velocity that cuts torque, rad/s"),
+                      position_lower=p("position_lower", [-math.pi] * n, "joint soft limit, rad"),
+                      position_upper=p("position_upper", [math.pi] * n, "joint soft limit, rad"))
+        command_timeout = p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False)
+        feedback_timeout = p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0)
+        enable_timeout = p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0)
+        self.add_on_set_parameters_callback(self._on_set)
+
+        self.bus = hw.open_bus()
+        try:
+            if hw.protocol == "mit":
+                drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
+            else:
+                motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
+                drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
+                                      motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds)
+            self.bridge = Bridge(drives, hw.joints, hw.transmission, command_timeout=command_timeout,
+                                 feedback_timeout=feedback_timeout, enable_timeout=enable_timeout, **limits)
+            self.bridge.start()
+        except Exception:
+            self.bus.shutdown()
+            raise
+        self.drives = drives
+        self._cmd: JointState | None = None
+        self._stats = LoopStats(1.0 / self.rate_hz)
+        self._logged_mode = Mode.DISABLED
+        self._last_bits, self._last_diag = 0, time.monotonic()
+
+        self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
+        self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
+        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_service(SetBool, "~/enable", self._on_enable)
+        self.create_service(Trigger, "~/reset_fault", self._on_reset_fault)
+        if hw.protocol == "mit":
+            self.create_service(Trigger, "~/set_zero", self._on_set_zero)
+        self._msg = JointState(name=hw.joints)
+        self.create_timer(1.0 / self.rate_hz, self._cycle, clock=STEADY)
+        self.create_timer(0.1, self._check_commanders, clock=STEADY)
+        self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        self.get_logger().info(f"{hw.protocol} drives {hw.node_ids} for {hw.joints} on "
+                               f"{hw.interface}:{hw.channel} at {self.rate_hz:g} Hz; disabled until ~/enable")
+
+    def _on_set(self, params) -> SetParametersResult:
+        for prm in params:
+            if prm.name == "command_timeout":
+                if not 0 < prm.value <= 1.0:
+                    return SetParametersResult(successful=False, reason=f"command_timeout = {prm.value}: in (0, 1] s")
+                self.bridge.command_timeout = prm.value
+        return SetParametersResult(successful=True)
+
+    # -- inputs and services -----------------------------------------------------------------
+    def _on_cmd(self, msg: JointState) -> None:
+        self._cmd = msg
+
+    def _check_commanders(self) -> None:
+        n = self.count_publishers("motor_torque_cmd")
+        if n > 1 and self.bridge.mode is not Mode.FAULT:
+            infos = self.get_publishers_info_by_topic("motor_torque_cmd")
+            who = sorted({f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos})
+            self.bridge.fault(f"{n} publishers on motor_torque_cmd (two commanders): {who}")
+
+    def _on_enable(self, request, response):
+        response.success, response.message = self.bridge.enable(request.data, time.monotonic())
+        self.get_logger().info(f"enable({request.data}): {response.message}")
+        return response
+
+    def _on_reset_fault(self, request, response):
+        response.success, response.message = self.bridge.reset_fault()
+        self._logged_mode = self.bridge.mode
+        self.get_logger().info(f"reset_fault: {response.message}")
+        return response
+
+    def _on_set_zero(self, request, response):
+        if self.bridge.mode is Mode.RUNNING:
+            response.success, response.message = False, "disable before set_zero"
+        else:
+            why = self.drives.set_zero()
+            response.success, response.message = not why, why or "present positions are the motors' zero"
+        return response
+
+    # -- the cycle ---------------------------------------------------------------------------
+    def _cycle(self) -> None:
+        start = time.perf_counter()
+        now = time.monotonic()
+        b = self.bridge
+        tau = None
+        ros_now = self.get_clock().now()
+        if self._cmd is not None and b.mode is Mode.RUNNING:
+            c = self._cmd
+            tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9)
+            if tau is None:
+                self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
+        s = b.cycle(now, tau)
+        ready = time.perf_counter()
+        if b.mode is not self._logged_mode:
+            if b.mode is Mode.FAULT:
+                self.get_logger().error(f"FAULT, zero torque until ~/reset_fault and ~/enable: {b.cause}")
+            self._logged_mode = b.mode
+        if math.isfinite(s.stamp):
+            m = self._msg
+            wall = time.time()
+            # the bus time of the sample when it is plausible (same clock), else now
+            m.header.stamp = (Time(nanoseconds=int(s.stamp * 1e9)).to_msg()
+                              if abs(wall - s.stamp) < 0.5 else ros_now.to_msg())
+            m.position, m.velocity, m.effort = s.q.tolist(), s.dq.tolist(), s.tau.tolist()
+            self._pub.publish(m)
+        self._stats.tick(start, ready, time.perf_counter())
+
+    def _diagnostics(self) -> None:
+        b, d = self.bridge, self.drives
+        now = time.monotonic()
+        load = (d.bits - self._last_bits) / (now - self._last_diag) / self.hw.bitrate
+        self._last_bits, self._last_diag = d.bits, now
+        level = {Mode.RUNNING: "ok", Mode.DISABLED: "ok", Mode.FAULT: "error"}[b.mode]
+        s = self._stats.summary()
+        values = dict(mode=b.mode.value, cause=b.cause, command=b.command_issue or "fresh",
+                      bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
+                      unexpected_frames=d.unexpected_frames, zero_torque_cycles=b.zero_cycles,
+                      saturated_cycles=b.saturated_cycles, **{k: f"{v:.4g}" for k, v in s.items()})
+        statuses = [status(self, "bus", level, b.mode.value + (f": {b.cause}" if b.cause else ""), values)]
+        for i, nid in enumerate(d.ids):
+            age = now - d.received_at[i]
+            fault = d.faults[i]
+            extra = {"last_emcy": d.last_emcy[i] or "none"} if self.hw.protocol == "cia402" else {}
+            statuses.append(status(self, f"drive {nid} ({self.hw.joints[i]})", "error" if fault else level,
+                                   fault or d.state(i), dict(state=d.state(i), fault=fault or "none",
+                                   frames_in=int(d.frames_in[i]), feedback_age_ms=f"{age * 1e3:.1f}", **extra)))
+        publish_diagnostics(self, self._pub_diag, statuses)
+
+    def safe_stop(self) -> None:
+        """Zero torque, leave motor mode or disable operation, then close the bus."""
+        try:
+            self.bridge.stop()
+        finally:
+            time.sleep(0.01)
+            self.bus.shutdown()
+
+
+def main(args=None) -> int:
+    return run(BridgeNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,82 @@
+"""Hardware description shared by ``bridge`` and ``drive_emulator``: bus, protocol, drives,
+transmissions. Declared read-only: a change of wiring is a restart, never a live edit."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import can
+
+from ..can import mit
+from ..can.transmission import Transmission
+from .common import descriptor
+
+PROTOCOLS = ("mit", "cia402")
+
+
+@dataclass
+class Hardware:
+    protocol: str
+    interface: str
+    channel: str
+    bitrate: int
+    joints: list
+    node_ids: list
+    transmission: Transmission
+    mit_ranges: mit.MitRanges
+    mit_reply_id: int
+    counts_per_rev: list
+    velocity_factor: list
+    heartbeat_ms: int
+    eds: str
+
+    def open_bus(self) -> can.BusABC:
+        kw = dict(interface=self.interface, channel=self.channel)
+        if self.interface not in ("virtual", "remote"):
+            kw["bitrate"] = self.bitrate
+        return can.Bus(**kw)
+
+
+def declare_hardware(node) -> Hardware:
+    """Declare the hardware parameters on ``node``; ValueError naming a bad one."""
+    def p(name, value, doc, **kw):
+        return node.declare_parameter(name, value, descriptor(doc, read_only=True, **kw)).value
+
+    protocol = p("protocol", "mit", "drive protocol", constraints=f"one of {list(PROTOCOLS)}")
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"parameter 'protocol' = {protocol!r}: one of {list(PROTOCOLS)}")
+    interface = p("can.interface", "socketcan", "python-can interface (socketcan, virtual, remote, ...)")
+    channel = p("can.channel", "can0", "python-can channel")
+    bitrate = p("can.bitrate", 1000000, "bit/s (ignored by virtual and remote)")
+    joints = list(p("joints", ["joint1", "joint2"], "joint names, one per drive"))
+    n = len(joints)
+    ids = list(p("node_ids", [1, 2], "CAN node id (CiA 402) or motor id (MIT) per joint"))
+    direction = list(p("direction", [1, 1], "+1 or -1 per joint: motor turn to joint turn"))
+    ratio = list(p("ratio", [1.0] * n, "motor turns per joint turn (reducer x cable pulley)"))
+    offset = list(p("offset", [0.0] * n, "motor position at joint zero, rad motor side"))
+    for name, v in (("node_ids", ids), ("direction", direction), ("ratio", ratio), ("offset", offset)):
+        if len(v) != n:
+            raise ValueError(f"parameter '{name}' = {v}: needs one value per joint ({n})")
+    if not all(0 < i < 128 for i in ids):
+        raise ValueError(f"parameter 'node_ids' = {ids}: ids are 1..127")
+    try:
+        tr = Transmission(direction, ratio, offset)
+    except ValueError as exc:
+        raise ValueError(f"parameters 'direction', 'ratio', 'offset': {exc}") from None
+    try:
+        ranges = mit.MitRanges(*(tuple(p(f"mit.{k}_range", list(d), f"MIT {k} range of the motor model, {u}"))
+                                 for k, d, u in (("position", (-12.5, 12.5), "rad"), ("velocity", (-65.0, 65.0), "rad/s"),
+                                                 ("kp", (0.0, 500.0), "N m/rad"), ("kd", (0.0, 5.0), "N m s/rad"),
+                                                 ("torque", (-18.0, 18.0), "N m"))))
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"parameters 'mit.*_range': {exc}") from None
+    reply_id = p("mit.reply_id", 0, "arbitration id of MIT replies (the master id)")
+    counts = list(p("cia402.counts_per_rev", [4096] * n, "0x6064 increments per motor turn"))
+    vel = list(p("cia402.velocity_factor", [2 * math.pi / 60] * n, "rad/s per unit of 0x606C (rpm: 2 pi / 60)"))
+    heartbeat = p("cia402.heartbeat_ms", 100, "drive heartbeat period written to 0x1017, ms (0: not watched)")
+    eds = p("cia402.eds", "", "vendor EDS file; empty: the generic objects of cia402_drives")
+    if len(counts) != n or len(vel) != n or not all(c > 0 for c in counts) or not all(v > 0 for v in vel):
+        raise ValueError("parameters 'cia402.counts_per_rev' and 'cia402.velocity_factor': one positive value per joint")
+    return Hardware(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
+                    counts, vel, heartbeat, eds)

@@ -1,0 +1,39 @@
+# Worked example: the 2-DoF cable arm on two CiA 402 drives (Maxon EPOS4 class) in cyclic
+# synchronous torque mode: motor with a 4096-count encoder (16384 increments per turn after
+# quadrature), 33:1 gearhead and a 2:1 cable pulley. `ros2 launch cfontsm_ros hardware.launch.py
+# bridge_params:=.../hardware_cia402.yaml`. Values under /** are read by `bridge` and
+# `drive_emulator` alike.
+/**:
+  ros__parameters:
+    protocol: cia402
+    can:
+      interface: socketcan
+      channel: can0
+      bitrate: 1000000
+    joints: [joint1, joint2]
+    node_ids: [1, 2]             # CANopen node ids
+    direction: [1, 1]
+    ratio: [66.0, 66.0]          # gearhead 33 x pulley 2, motor turns per joint turn
+    offset: [0.0, 0.0]           # rad, motor side, at joint zero
+    cia402:
+      counts_per_rev: [16384, 16384]                 # 0x6064 increments per motor turn
+      velocity_factor: [0.10471976, 0.10471976]      # rad/s per unit of 0x606C (rpm)
+      heartbeat_ms: 100          # written to 0x1017; three missed beats are a fault
+      eds: ""                    # your drive's EDS file, or "" for the generic objects
+
+bridge:
+  ros__parameters:
+    rate_hz: 1000.0
+    torque_limit: [20.0, 10.0]     # N m joint side; written to 0x6072 too (per mille of 0x6076)
+    velocity_limit: [6.0, 8.0]     # rad/s joint side: the master watches it, CST does not
+    position_lower: [-3.0, -2.5]
+    position_upper: [1.0, 2.5]
+    command_timeout: 0.02
+    feedback_timeout: 0.02
+    enable_timeout: 1.0
+
+drive_emulator:
+  ros__parameters:
+    initial_q: [-1.5707963, 0.0]
+    cia402:
+      rated_torque_mnm: [400, 400]   # 0x6076 the emulated drives report, mN m

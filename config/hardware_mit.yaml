@@ -1,0 +1,37 @@
+# Worked example: the 2-DoF cable arm on two CubeMars AK80-6 motors in MIT mode, each driving
+# its joint through a 2:1 cable pulley. `ros2 launch cfontsm_ros hardware.launch.py`.
+# Values under /** are read by both `bridge` and `drive_emulator` (the same wiring).
+/**:
+  ros__parameters:
+    protocol: mit
+    can:
+      interface: socketcan       # python-can interface; tests use virtual or remote
+      channel: can0
+      bitrate: 1000000
+    joints: [joint1, joint2]
+    node_ids: [1, 2]             # motor CAN ids
+    direction: [1, -1]           # joint2's motor is mounted mirrored
+    ratio: [2.0, 2.0]            # cable pulley only: AK firmware reports the output shaft
+    offset: [0.0, 0.0]           # rad, motor side, at joint zero (or zero with ~/set_zero)
+    mit:                         # the AK80-6 table of your firmware version: check it
+      position_range: [-12.5, 12.5]  # rad
+      velocity_range: [-76.0, 76.0]  # rad/s
+      kp_range: [0.0, 500.0]
+      kd_range: [0.0, 5.0]
+      torque_range: [-12.0, 12.0]    # N m at the motor output
+      reply_id: 0                # master id the motors answer to
+
+bridge:
+  ros__parameters:
+    rate_hz: 1000.0
+    torque_limit: [20.0, 10.0]     # N m, joint side (motor side: / ratio)
+    velocity_limit: [6.0, 8.0]     # rad/s, joint side: over it is a fault
+    position_lower: [-3.0, -2.5]   # rad, soft limits: outside is a fault
+    position_upper: [1.0, 2.5]
+    command_timeout: 0.02          # s; an older command gives zero torque
+    feedback_timeout: 0.02         # s; a drive silent this long is a fault
+    enable_timeout: 1.0            # s
+
+drive_emulator:
+  ros__parameters:
+    initial_q: [-1.5707963, 0.0]   # rad: hanging at rest
