@@ -43,5 +43,6 @@ setup(
         "sim_plant = cfontsm_ros.nodes.sim_plant:main",
         "bridge = cfontsm_ros.nodes.bridge:main",
         "drive_emulator = cfontsm_ros.nodes.drive_emulator:main",
+        "emulated_arm = cfontsm_ros.nodes.emulated_arm:main",
     ]},
 )

@@ -66,7 +66,8 @@ def _tune(args) -> int:
 def _demo(args) -> int:
     from .demo import demo
 
-    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate)
+    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
+         args.feedback, rate_hz=args.rate)
     return 0
 
 
@@ -84,7 +85,11 @@ def main(argv=None) -> int:
                         " for 20 ms; on the arm keep the node's 0.02)")
     d.add_argument("--json", help="write the summary to this JSON file")
     d.add_argument("--emulate", choices=["mit", "cia402"],
-                   help="instead of sim_plant: bridge + drive_emulator of this protocol on a loopback CAN bus")
+                   help="instead of sim_plant: emulated_arm (bridge + drive_emulator of this protocol on a"
+                        " virtual CAN bus)")
+    d.add_argument("--feedback", choices=["link", "motor"], default="link",
+                   help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
+    d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
     d.set_defaults(func=_demo)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
     c.add_argument("--scenario", action="append", required=True,

@@ -45,39 +45,36 @@ def stop_node(proc: subprocess.Popen, timeout: float = 10.0) -> int:
     return proc.returncode
 
 
-def start_can_server(timeout: float = 15.0) -> tuple[subprocess.Popen, str]:
-    """A python-can-remote server relaying a virtual CAN bus over a loopback websocket, so
-    separate processes share one bus; returns it and the channel clients connect to."""
+def _free_port() -> int:
     import socket
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    proc = subprocess.Popen([sys.executable, "-m", "can_remote", "--interface", "virtual", "--channel",
-                             "cfontsm", "-H", "127.0.0.1", "-p", str(port)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return s.getsockname()[1]
+
+
+def _wait_for_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> None:
+    import socket
     end = time.monotonic() + timeout
-    while time.monotonic() < end:
+    while time.monotonic() < end and proc.poll() is None:
         try:
             socket.create_connection(("127.0.0.1", port), 0.2).close()
-            return proc, f"ws://127.0.0.1:{port}/"
+            return
         except OSError:
-            if proc.poll() is not None:
-                break
             time.sleep(0.1)
-    proc.kill()
-    raise RuntimeError(f"python-can-remote server did not come up on port {port}")
+    raise RuntimeError(f"drive_emulator did not serve port {port} within {timeout:g} s")
 
 
 def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
-    """CAN server, drive_emulator and bridge for ``protocol`` (config/hardware_<protocol>.yaml)
-    on one remote bus; returns the processes, last first to stop."""
-    server, channel = start_can_server()
+    """drive_emulator (serving a virtual CAN bus on a loopback port) and bridge for
+    ``protocol`` (config/hardware_<protocol>.yaml); returns them, bridge first."""
+    port = _free_port()
     hw = config_dir() / f"hardware_{protocol}.yaml"
-    bus = ["can.interface:=remote", f"can.channel:={channel}"]
-    emulator = start_node("drive_emulator", [hw], bus + list(emulator_extra))
-    time.sleep(1.0)  # the drives are powered before the master starts
-    bridge = start_node("bridge", [hw], bus + list(extra))
-    return [bridge, emulator, server]
+    emulator = start_node("drive_emulator", [hw], ["can.interface:=virtual", "can.channel:=cfontsm",
+                                                   f"serve_port:={port}", *emulator_extra])
+    _wait_for_port(port, emulator)
+    bridge = start_node("bridge", [hw], ["can.interface:=remote", f"can.channel:=ws://127.0.0.1:{port}/",
+                                         *extra])
+    return [bridge, emulator]
 
 
 class Recorder:
@@ -206,14 +203,22 @@ def _check_alive(names, procs) -> None:
 
 
 def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
-         controller_type: str | None = None, state_timeout: float = 0.05, emulate: str | None = None) -> dict:
-    """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller + bridge +
-    drive_emulator on a loopback CAN bus, and measure them from the topics."""
+         controller_type: str | None = None, state_timeout: float = 0.05, emulate: str | None = None,
+         feedback: str = "link", arm_params=(), rate_hz: float | None = None) -> dict:
+    """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller +
+    emulated_arm (bridge + drive_emulator on a virtual CAN bus), and measure them from the
+    topics. ``feedback``: what the emulated drives' encoders see (link or motor); ``rate_hz``
+    overrides the controller's and the bridge's rate."""
     ros_env()
     cfg = config_dir()
-    procs = start_hardware(emulate) if emulate else [start_node("sim_plant", [cfg / "sim_plant.yaml"])]
-    names = ["bridge", "drive_emulator", "can_server"] if emulate else ["sim_plant"]
-    extra = [f"state_timeout:={state_timeout}"]
+    if emulate:
+        # the same allowance for a stalled process as the controller's state_timeout
+        arm = [f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}",
+               f"bridge:command_timeout:={state_timeout}"] + ([f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else [])
+        procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
+    else:
+        procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"])], ["sim_plant"]
+    extra = [f"state_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
     if controller_type:
         extra.append(f"controller_type:={controller_type}")
     procs.insert(0, start_node("controller", [cfg / "controller.yaml", *controller_params], extra))
@@ -250,6 +255,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         rec.close()
     if diag.get("mode") != "running":
         print(f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}", file=sys.stderr)
+    if emulate and plant_diag.get("mode") != "running":
+        print(f"bridge ended in mode {plant_diag.get('mode')}: {plant_diag.get('cause')}", file=sys.stderr)
     res = analyse(rec.decode(), t_from=min(duration / 2, 5.0))
     summary = {k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz", "samples")}
     summary.update(duration_s=duration, controller_diagnostics=diag, exit_codes=codes,

@@ -118,6 +118,7 @@ class Cia402Drives(Drives):
         self.last_emcy = [""] * n
         self.heartbeat_timeout = 3e-3 * self.heartbeat_ms
         self._now = self._started = -math.inf
+        self._nmt_start_sent = math.inf
 
     # -- start-up ---------------------------------------------------------------------------
     def start(self, sdo_timeout: float = 0.5) -> None:
@@ -142,7 +143,9 @@ class Cia402Drives(Drives):
             self.nodes[i].emcy.add_callback(lambda e, i=i: self._on_emcy(i, e))
             self._index[0x180 + nid] = self._index[0x280 + nid] = i
             self._known |= {0x180 + nid, 0x280 + nid, 0x080 + nid, 0x700 + nid}
-            self.nodes[i].nmt.state = "OPERATIONAL"
+        self._nmt_start_sent = time.time()  # heartbeats sent before it still say pre-operational
+        for node in self.nodes:
+            node.nmt.state = "OPERATIONAL"
         self._started = time.monotonic()
 
     def _configure(self, i: int, node) -> None:
@@ -216,6 +219,8 @@ class Cia402Drives(Drives):
         self.frames_in[i] += 1
 
     def _on_heartbeat(self, i: int, state: int) -> None:
+        if (self.nodes[i].nmt.timestamp or 0.0) < self._nmt_start_sent:
+            return
         self.heartbeat_at[i] = self._now
         self.nmt_state[i] = state
         if state != NMT_OPERATIONAL and not self.faults[i]:

@@ -103,7 +103,8 @@ class DriveEmulator:
     def start(self) -> None:
         self.plant.reset(self.q0)
         self._t0 = time.monotonic()
-        self._steps = 0
+        self._t_plant = 0.0
+        self.time_lost = 0.0             # s of plant time skipped after stalls
         self._faulted = False
         self._dead: set[int] = set()    # MIT motors that faulted: deaf and mute
         self._next_malformed = 0.0
@@ -119,12 +120,18 @@ class DriveEmulator:
         return self.now() >= self.faults.silent_at
 
     def advance(self, t: float) -> None:
-        """Step the plant to time t (whole periods, at most 20 per call; a longer lag is lost)."""
-        due = min(int(t / self.dt) - self._steps, 20)
+        """Step the plant to time t exactly, in steps of at most one period, so a reply
+        carries the state at the moment it is sent, as a drive samples it. A stall longer
+        than 50 ms is not caught up (counted in ``time_lost``)."""
+        lag = t - self._t_plant
+        if lag > 0.05:
+            self.time_lost += lag - 0.05
+            self._t_plant = t - 0.05
         u = self.tr.torque_to_joint(self.tau_motor)
-        for _ in range(max(due, 0)):
-            self.plant.step(u, self.dt)
-        self._steps = max(self._steps, int(t / self.dt))
+        while t - self._t_plant > 1e-5:
+            h = min(t - self._t_plant, self.dt)
+            self.plant.step(u, h)
+            self._t_plant += h
 
     def motor_state(self, i: int) -> tuple[float, float]:
         """Position and velocity a drive reports (rad, rad/s, motor side)."""
@@ -215,6 +222,7 @@ class DriveEmulator:
                 self._zero[i] = self.motor_state(i)[0]
         else:
             self._cmd[i] = mit.unpack_command(self.ranges[i], data)
+        self.advance(self.now())
         p, v = self.motor_state(i)
         p -= self._zero[i]
         if self._motor_mode[i]:
@@ -238,6 +246,7 @@ class DriveEmulator:
             self._cw[i] = cw
 
     def _on_sync(self, cob_id, data, timestamp) -> None:
+        self.advance(self.now())
         for i, nid in enumerate(self.ids):
             node = self.nodes[i]
             if self.nmt(i) != "OPERATIONAL":

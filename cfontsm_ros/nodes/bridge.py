@@ -32,8 +32,8 @@ def _stamp(msg) -> float:
 
 
 class BridgeNode(Node):
-    def __init__(self):
-        super().__init__("bridge")
+    def __init__(self, **kwargs):
+        super().__init__("bridge", **kwargs)
         declare_executor(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)

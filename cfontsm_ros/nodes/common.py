@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 
@@ -66,7 +67,8 @@ def make_executor(kind: str):
 def run(node_factory, args=None) -> int:
     """``main()`` of a node: rclpy parses ``--ros-args``; SIGINT and SIGTERM end the spin with
     the context still valid, so the node can send its last (safe) command, then exit 0.
-    A node that cannot start (bad parameters) exits 1 with the reason on stderr."""
+    A node that cannot start (bad parameters) exits 1 with the reason on stderr.
+    ``node_factory`` may return a list of nodes to spin in one process; they stop last first."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
 
     def stop(signum, frame):
@@ -75,19 +77,26 @@ def run(node_factory, args=None) -> int:
     signal.signal(signal.SIGINT, stop)
     signal.signal(signal.SIGTERM, stop)
     try:
-        node = node_factory()
+        made = node_factory()
     except Exception as exc:  # parameter errors end up here: say which, exit non-zero
         print(f"{getattr(node_factory, '__name__', 'node')}: cannot start: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         return 1
-    executor = make_executor(node.get_parameter("executor").value)
-    executor.add_node(node)
+    nodes = made if isinstance(made, list) else [made]
+    # Everything built so far lives until exit: move it out of the collector's sight, so a
+    # full collection in the loop scans only what the loop made (tens of µs, not ~20 ms)
+    gc.collect()
+    gc.freeze()
+    executor = make_executor(nodes[0].get_parameter("executor").value)
+    for node in nodes:
+        executor.add_node(node)
     try:
         executor.spin()
     except KeyboardInterrupt:
         pass
     finally:
-        node.safe_stop()
-        node.destroy_node()
+        for node in reversed(nodes):
+            node.safe_stop()
+            node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -4,7 +4,10 @@ It reads the same hardware parameters as ``bridge`` (protocol, bus, node ids, tr
 plays the drives in a thread of its own (replies go out as soon as a frame arrives), and
 publishes ``~/plant_state`` (sensor_msgs/JointState: link angles, rad, and rates, the ground
 truth the drives cannot see) and /diagnostics. Fault injection by parameter (``fault.*``, times
-in s since start; a negative time means never).
+in s since start; a negative time means never). With ``serve_port`` > 0 and a ``virtual``
+bus it also serves that bus over a loopback websocket (python-can-remote), so a ``bridge`` in
+another process connects with ``can.interface: remote``, ``can.channel: ws://127.0.0.1:PORT/``
+and its frames reach the drives in one hop.
 """
 
 from __future__ import annotations
@@ -23,8 +26,8 @@ from .hardware import declare_hardware
 
 
 class DriveEmulatorNode(Node):
-    def __init__(self):
-        super().__init__("drive_emulator")
+    def __init__(self, **kwargs):
+        super().__init__("drive_emulator", **kwargs)
         declare_executor(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)
@@ -47,7 +50,15 @@ class DriveEmulatorNode(Node):
             fault_drive=p("fault.drive", 0, "index of the drive that faults"),
             malformed_hz=p("fault.malformed_hz", 0.0, "malformed frames per second", 0.0, 10000.0),
             seed=p("fault.seed", 0, "random seed"))
+        port = p("serve_port", 0, "serve the virtual bus on this loopback port (0: no)", 0, 65535)
         self.bus = hw.open_bus()
+        self._server = None
+        if port:
+            if hw.interface != "virtual":
+                raise ValueError(f"parameter 'serve_port' = {port}: needs can.interface virtual, not {hw.interface!r}")
+            from can_remote.server import RemoteServer
+            self._server = RemoteServer("127.0.0.1", port, interface="virtual", channel=hw.channel)
+            threading.Thread(target=self._server.serve_forever, daemon=True).start()
         self.emu = DriveEmulator(self.bus, hw.protocol, hw.node_ids, hw.transmission,
                                  reference_arm(payload=payload), q0=q0,
                                  mit_ranges=[hw.mit_ranges] * n, mit_reply_id=hw.mit_reply_id,
@@ -81,6 +92,8 @@ class DriveEmulatorNode(Node):
     def safe_stop(self) -> None:
         self._stop.set()
         self._thread.join(1.0)
+        if self._server is not None:
+            self._server.shutdown()
         self.bus.shutdown()
 
 

@@ -1,0 +1,144 @@
+"""The bridge and drive_emulator executables as separate processes on a loopback CAN bus
+(the emulator serves its virtual bus through python-can-remote), talked to over topics and
+services from a test node. Bounds are generous: 2 shared cores."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+from cfontsm_ros.config import config_dir  # noqa: E402
+from cfontsm_ros.demo import Recorder, ros_env, start_hardware, stop_node  # noqa: E402
+
+CFG = config_dir()
+PROTOCOLS = ("mit", "cia402")
+# behaviour, not timing: a websocket relay on 2 shared cores can stall a frame for 50 ms
+SLACK = ["bridge:feedback_timeout:=0.2", "bridge:command_timeout:=0.2"]
+
+
+@pytest.fixture(scope="module")
+def rec():
+    r = Recorder()
+    from sensor_msgs.msg import JointState
+    from std_srvs.srv import Trigger
+    r.plant = []
+    r.node.create_subscription(JointState, "drive_emulator/plant_state", lambda m: r.plant.append(m), 10)
+    r.cmd_pub = r.node.create_publisher(JointState, "motor_torque_cmd", 10)
+    r.Trigger = Trigger
+    yield r
+    r.close()
+
+
+@pytest.fixture
+def hardware():
+    procs = []
+
+    def start(protocol, extra=()):
+        procs.extend(start_hardware(protocol, SLACK + list(extra)))
+        return procs
+
+    yield start
+    for p in procs:
+        stop_node(p)
+
+
+def send_torque(rec, tau, names=("joint1", "joint2")):
+    from sensor_msgs.msg import JointState
+    m = JointState(name=list(names), effort=[float(x) for x in tau])
+    m.header.stamp = rec.node.get_clock().now().to_msg()
+    rec.cmd_pub.publish(m)
+
+
+def bus_diag(rec, timeout=5.0, tau=None, **kw):
+    """The bridge's next diagnostics; with ``tau``, commanding it all the while."""
+    rec.diagnostics.pop("bridge: bus", None)
+    end = time.monotonic() + timeout
+    while "bridge: bus" not in rec.diagnostics:
+        assert time.monotonic() < end, "no bridge diagnostics"
+        if tau is not None:
+            send_torque(rec, tau, **kw)
+        rec.spin_for(0.005)
+    return rec.diagnostics["bridge: bus"]
+
+
+def wait_joint_states(rec, n=50, timeout=30.0):
+    rec.raw["joint_states"].clear()
+    assert rec.spin_for(timeout, until=lambda: len(rec.raw["joint_states"]) > n), "no joint_states from the bridge"
+
+
+def hold_torque(rec, tau, seconds, **kw):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        send_torque(rec, tau, **kw)
+        rec.spin_for(0.005)
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, protocol):
+    bridge, emulator = hardware(protocol)
+    wait_joint_states(rec)
+    q = np.array(rec.decode()["joint_states"][-1][2])
+    assert abs(q[0] + math.pi / 2) < 0.05, q           # hanging at rest, joint side
+    assert bus_diag(rec)["mode"] == "disabled"
+    ok, why = rec.enable(True, node="bridge")
+    assert ok, why
+    rec.plant.clear()
+    d = bus_diag(rec, tau=[1.5, -0.8])                   # joint side, N m
+    assert d["mode"] == "running" and d["command"] == "fresh", (d["cause"], d["command"])
+    effort = np.array(rec.plant[-1].effort)             # what the emulated drives apply, joint side
+    step = 0.05                                         # MIT 12-bit torque step times the ratio
+    assert np.allclose(effort, [1.5, -0.8], atol=step), effort
+    # unknown joint names give zero torque, not a fault
+    d = bus_diag(rec, tau=[1.5, -0.8], names=("joint1", "elbow"))
+    assert d["mode"] == "running" and "unknown joint" in d["command"], d["command"]
+    zero = 0.006    # MIT's 12-bit torque has no exact zero: the nearest code, times the ratio
+    assert np.allclose(rec.plant[-1].effort, 0.0, atol=zero), rec.plant[-1].effort
+    # SIGINT: zero torque, drives out of the enabled state, exit 0
+    hold_torque(rec, [1.5, -0.8], 0.1)
+    assert stop_node(bridge) == 0
+    rec.plant.clear()
+    rec.spin_for(0.3, until=lambda: len(rec.plant) > 3)
+    assert np.allclose(rec.plant[-1].effort, 0.0, atol=zero), rec.plant[-1].effort
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
+    hardware(protocol)
+    wait_joint_states(rec)
+    assert rec.enable(True, node="bridge")[0]
+    intruder = rec.node.create_publisher(rec.JointState, "motor_torque_cmd", 10)
+    try:
+        assert rec.spin_for(5.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
+        d = rec.diagnostics["bridge: bus"]
+        assert "two commanders" in d["cause"] and d["level"] == 2
+        ok, _ = rec.enable(True, node="bridge")
+        assert not ok                                   # no enable out of a fault
+    finally:
+        rec.node.destroy_publisher(intruder)
+    rec.spin_for(1.0)                                   # the graph forgets the second publisher
+    ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
+    assert ok, msg
+    assert rec.enable(True, node="bridge")[0]
+    d = bus_diag(rec, tau=[0.5, 0.0])
+    assert d["mode"] == "running" and d["command"] == "fresh", (d["cause"], d["command"])
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
+    env = ros_env()
+    hw = str(CFG / f"hardware_{protocol}.yaml")
+    for extra, expect in ((["-p", "protocol:=canfd"], "protocol"),
+                          (["-p", "bridge:ratio:=[0.0, 1.0]"], "ratio"),
+                          ([], "cannot start")):               # socketcan can0: not on this machine
+        out = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.bridge", "--ros-args", "--params-file", hw,
+                              *extra], env=env, capture_output=True, text=True, timeout=60)
+        assert out.returncode == 1, out
+        assert expect in out.stderr, out.stderr

@@ -1,0 +1,25 @@
+"""The whole stack: controller + emulated_arm (bridge + drive_emulator on a virtual CAN bus)
+as separate processes, run by ``cfontsm demo --emulate``, tracking the reference."""
+
+import os
+
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+from cfontsm_ros.demo import demo  # noqa: E402
+
+PROTOCOLS = ("mit", "cia402")
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_whole_stack_tracks_the_reference(protocol):
+    # 500 Hz: three 1 kHz Python processes and this test's recorder saturate 2 shared cores
+    # (at 1 kHz here: 7-27 mrad RMSE and runs that go unstable; see the README)
+    s = demo(duration=8.0, plot_dir=None, emulate=protocol, rate_hz=500.0)
+    assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
+    assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
+    assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
+    assert max(s["rmse"]) < 0.05, s["rmse"]             # rad; the reference swings +-0.5 rad
+    assert s["command_rate_hz"] > 0.8 * 500
