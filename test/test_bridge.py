@@ -3,7 +3,6 @@ enable sequence, torque and feedback through direction/ratio/offset, and every f
 ending in zero torque."""
 
 import math
-import threading
 import time
 import uuid
 
@@ -11,42 +10,18 @@ import can
 import numpy as np
 import pytest
 
-from cfontsm_ros.bridge import Bridge
-from cfontsm_ros.can import cia402, mit
+from cfontsm_ros.can import cia402
 from cfontsm_ros.can.cia402_drives import Cia402Drives
-from cfontsm_ros.can.emulator import DriveEmulator, Faults
-from cfontsm_ros.can.mit_drives import MitDrives
-from cfontsm_ros.can.transmission import Transmission
-from cfontsm_ros.plant import reference_arm
+from cfontsm_ros.can.emulator import Faults
+from cfontsm_ros.can.loopback import RATED_MNM, VirtualArm
 from cfontsm_ros.supervisor import Mode
 
 PROTOCOLS = ("mit", "cia402")
-IDS = [3, 7]
-RATED = [5000, 3000]      # mN m
-COUNTS = [16384, 8192]
+RATED = list(RATED_MNM)
 
 
-class Rig:
-    """Emulator in a thread, bridge cycled by the test at about 1 kHz."""
-
-    def __init__(self, protocol, faults=Faults(), **limits):
-        ch = uuid.uuid4().hex
-        self.buses = [can.Bus(interface="virtual", channel=ch) for _ in range(3)]
-        self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
-        self.emu = DriveEmulator(self.buses[1], protocol, IDS, self.tr, reference_arm(),
-                                 rated_torque_mnm=RATED, counts_per_rev=COUNTS, faults=faults)
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set))
-        self._thread.start()
-        if protocol == "mit":
-            self.drives = MitDrives(self.buses[0], IDS, [mit.MitRanges()] * 2)
-        else:
-            self.drives = Cia402Drives(self.buses[0], IDS, COUNTS, [2 * math.pi / 60] * 2, [10.0, 5.0], 1000.0)
-        kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
-                  position_upper=[3.0, 3.0], feedback_timeout=0.05)
-        kw.update(limits)
-        self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
-        self.bridge.start()
+class Rig(VirtualArm):
+    """The bridge cycled by the test at about 1 kHz."""
 
     def run(self, seconds, tau=None, until=None):
         """Cycle for ``seconds`` (or until ``until(bridge)``); return the elapsed time."""
@@ -65,13 +40,9 @@ class Rig:
         self.run(0.5, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()))
         assert all(self.drives.enabled()), [self.drives.state(i) for i in range(2)]
 
-    def close(self):
-        self.bridge.stop()
-        time.sleep(0.02)
-        self._stop.set()
-        self._thread.join()
-        for b in self.buses:
-            b.shutdown()
+    @property
+    def emu(self):
+        return self.emulator
 
 
 @pytest.fixture
@@ -190,7 +161,7 @@ def test_mit_motor_fault_goes_silent_and_faults(rig):
 def test_error_frame_faults(rig, protocol):
     r = rig(protocol)
     r.enable()
-    r.buses[2].send(can.Message(arbitration_id=0x040, is_error_frame=True, data=bytes(8)))
+    r.inject(can.Message(arbitration_id=0x040, is_error_frame=True, data=bytes(8)))
     r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
     _assert_safe(r, "bus-off")
 

@@ -15,11 +15,11 @@ PROTOCOLS = ("mit", "cia402")
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_whole_stack_tracks_the_reference(protocol):
-    # 500 Hz: three 1 kHz Python processes and this test's recorder saturate 2 shared cores
-    # (at 1 kHz here: 7-27 mrad RMSE and runs that go unstable; see the README)
-    s = demo(duration=8.0, plot_dir=None, emulate=protocol, rate_hz=500.0)
+    # at 1 kHz, as configured; here 6-13 mrad RMSE (two 1 kHz processes and the recorder on
+    # 2 shared cores, 2.1-2.4 ms from sample to command)
+    s = demo(duration=8.0, plot_dir=None, emulate=protocol)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
     assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
     assert max(s["rmse"]) < 0.05, s["rmse"]             # rad; the reference swings +-0.5 rad
-    assert s["command_rate_hz"] > 0.8 * 500
+    assert s["command_rate_hz"] > 500

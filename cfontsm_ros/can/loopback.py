@@ -1,0 +1,63 @@
+"""A bridge and emulated drives on one python-can virtual bus, in one process: the emulator
+answers in a thread of its own, the caller cycles the bridge. For tests and benchmarks of the
+CAN path without ROS or hardware."""
+
+from __future__ import annotations
+
+import math
+import threading
+import uuid
+
+import can
+
+from ..bridge import Bridge
+from ..plant import reference_arm
+from . import mit
+from .cia402_drives import Cia402Drives
+from .emulator import DriveEmulator, Faults
+from .mit_drives import MitDrives
+from .transmission import Transmission
+
+NODE_IDS = (3, 7)
+RATED_MNM = (5000, 3000)
+COUNTS_PER_REV = (16384, 8192)
+
+
+class VirtualArm:
+    """Two drives of ``protocol`` behind a :class:`Bridge` (joints ``joint1``, ``joint2``;
+    direction +1/-1, ratio 2/3, offset 0.1/-0.2 rad so every conversion shows)."""
+
+    def __init__(self, protocol: str, faults: Faults = Faults(), rate_hz: float = 1000.0,
+                 feedback: str = "motor", **limits):
+        self.channel = uuid.uuid4().hex
+        self.buses = [can.Bus(interface="virtual", channel=self.channel) for _ in range(2)]
+        self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
+        self.emulator = DriveEmulator(self.buses[1], protocol, NODE_IDS, self.tr, reference_arm(),
+                                      rate_hz=rate_hz, rated_torque_mnm=list(RATED_MNM),
+                                      counts_per_rev=list(COUNTS_PER_REV), faults=faults, feedback=feedback)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self.emulator.run, kwargs=dict(should_stop=self._stop.is_set),
+                                        daemon=True)
+        self._thread.start()
+        if protocol == "mit":
+            self.drives = MitDrives(self.buses[0], NODE_IDS, [mit.MitRanges()] * 2)
+        else:
+            self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
+                                       [10.0, 5.0], rate_hz)
+        kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
+                  position_upper=[3.0, 3.0], feedback_timeout=0.05)
+        kw.update(limits)
+        self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
+        self.bridge.start()
+
+    def inject(self, msg: can.Message) -> None:
+        """Put a frame on the bus from a third node (error frames, intruders)."""
+        with can.Bus(interface="virtual", channel=self.channel) as bus:
+            bus.send(msg)
+
+    def close(self) -> None:
+        self.bridge.stop()
+        self._stop.set()
+        self._thread.join(2.0)
+        for b in self.buses:
+            b.shutdown()
