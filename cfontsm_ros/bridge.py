@@ -56,6 +56,8 @@ class Bridge:
         self.saturated = np.zeros(n, bool)
         self.last_torque = np.zeros(n)          # N m, motor side, as last sent
         self._started: float | None = None   # first cycle: feedback ages count from there
+        self._last_cycle: float | None = None
+        self._gap = 0.0                          # s since the cycle before
         self._enabled_at = math.inf
         self.sample = JointSample(np.zeros(n), np.zeros(n), np.zeros(n), math.nan)
 
@@ -94,6 +96,7 @@ class Bridge:
         d = self.drives
         if self._started is None:
             self._started = now
+        self._gap, self._last_cycle = now - (self._last_cycle or now), now
         d.poll(now)
         s = self.sample
         s.q = self.tr.position_to_joint(d.position)
@@ -125,6 +128,9 @@ class Bridge:
         for i, f in enumerate(d.faults):
             if f:
                 return f
+        if self._gap > self.feedback_timeout:  # the bridge itself stalled: nobody watched
+            return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: drives unwatched for "
+                    f"over the feedback timeout ({self.feedback_timeout * 1e3:.0f} ms)")
         j = self.jmap.joints
         for i, t in enumerate(d.received_at):
             age = now - max(t, self._started)

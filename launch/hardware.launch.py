@@ -1,10 +1,10 @@
 """controller + CAN bridge for the real arm: `ros2 launch cfontsm_ros hardware.launch.py`.
 
-Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml), controller_type.
-The controller starts disabled: enable it with `ros2 service call /controller/enable
-std_srvs/srv/SetBool "{data: true}"` once the bridge reports its drives enabled.
-The `bridge` executable is the subject of its own issue; until it is installed this file only
-starts the controller's side.
+Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml; see
+config/hardware_cia402.yaml), controller_type. Both nodes start disabled: enable the bridge
+(`ros2 service call /bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its
+diagnostics, then enable the controller (`/controller/enable`). See the README's hardware
+checklist.
 """
 
 import os

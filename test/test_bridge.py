@@ -250,3 +250,11 @@ def test_cia402_start_up_fails_clearly_without_drives():
             d.start(sdo_timeout=0.05)
     finally:
         bus.shutdown()
+
+
+def test_a_late_bridge_cycle_is_named_as_such(rig):
+    r = rig("mit")
+    r.enable()
+    time.sleep(0.12)                                 # the bridge itself stalls
+    r.run(0.01, tau=[0.5, 0.0])
+    _assert_safe(r, "bridge cycle", answering=True)

@@ -21,7 +21,7 @@ def test_colcon_build_install_layout(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     prefix = tmp_path / "install" / "cfontsm_ros"
-    for exe in ("controller", "sim_plant", "cfontsm"):
+    for exe in ("controller", "sim_plant", "bridge", "drive_emulator", "emulated_arm", "cfontsm"):
         assert (prefix / "lib" / "cfontsm_ros" / exe).is_file(), exe
     assert (prefix / "share" / "ament_index" / "resource_index" / "packages" / "cfontsm_ros").is_file()
     share = prefix / "share" / "cfontsm_ros"

@@ -60,4 +60,4 @@ def test_launch_files_compile_and_name_installed_executables():
     for f in (ROOT / "launch").glob("*.launch.py"):
         py_compile.compile(str(f), doraise=True)
         for exe in re.findall(r'executable="(\w+)"', f.read_text()):
-            assert f'"{exe} = ' in setup or exe == "bridge", (f.name, exe)  # bridge: its own issue
+            assert f'"{exe} = ' in setup, (f.name, exe)

@@ -17,7 +17,9 @@ PROTOCOLS = ("mit", "cia402")
 def test_whole_stack_tracks_the_reference(protocol):
     # at 1 kHz, as configured; here 6-13 mrad RMSE (two 1 kHz processes and the recorder on
     # 2 shared cores, 2.1-2.4 ms from sample to command)
-    s = demo(duration=8.0, plot_dir=None, emulate=protocol)
+    # 0.1 s allowed for a stalled process (state, feedback and command timeouts): this VM
+    # stalls a process for 50 ms at times, and the test is about tracking
+    s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.1)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
     assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]

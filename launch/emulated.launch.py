@@ -1,0 +1,30 @@
+"""controller + emulated_arm (bridge and emulated drives on a virtual CAN bus, one process):
+the hardware path with no hardware. `ros2 launch cfontsm_ros emulated.launch.py protocol:=cia402`.
+
+Arguments: protocol (mit | cia402: which config/hardware_<protocol>.yaml), feedback (link |
+motor: what the emulated encoders see), controller_type. Enable /bridge/enable, then
+/controller/enable.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    cfg = os.path.join(get_package_share_directory("cfontsm_ros"), "config")
+    hardware = PathJoinSubstitution([cfg, ["hardware_", LaunchConfiguration("protocol"), ".yaml"]])
+    return LaunchDescription([
+        DeclareLaunchArgument("protocol", default_value="mit"),
+        DeclareLaunchArgument("feedback", default_value="link"),
+        DeclareLaunchArgument("controller_type", default_value="cfontsm"),
+        Node(package="cfontsm_ros", executable="emulated_arm", name="emulated_arm", output="screen",
+             parameters=[hardware, {"feedback": LaunchConfiguration("feedback")}]),
+        Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
+             parameters=[os.path.join(cfg, "controller.yaml"),
+                         {"controller_type": LaunchConfiguration("controller_type"), "autostart": False}]),
+    ])
