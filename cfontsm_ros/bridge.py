@@ -55,6 +55,8 @@ class Bridge:
         self.zero_cycles = self.saturated_cycles = 0
         self.saturated = np.zeros(n, bool)
         self.last_torque = np.zeros(n)          # N m, motor side, as last sent
+        self.missed = np.zeros(n, dtype=np.int64)  # cycles in which a drive sent no new feedback
+        self._frames = np.zeros(n, dtype=np.int64)
         self._started: float | None = None   # first cycle: feedback ages count from there
         self._last_cycle: float | None = None
         self._gap = 0.0                          # s since the cycle before
@@ -98,6 +100,8 @@ class Bridge:
             self._started = now
         self._gap, self._last_cycle = now - (self._last_cycle or now), now
         d.poll(now)
+        self.missed += d.frames_in == self._frames
+        self._frames[:] = d.frames_in
         s = self.sample
         s.q = self.tr.position_to_joint(d.position)
         s.dq = self.tr.velocity_to_joint(d.velocity)
@@ -135,7 +139,8 @@ class Bridge:
         for i, t in enumerate(d.received_at):
             age = now - max(t, self._started)
             if age > self.feedback_timeout:
-                return f"no feedback from drive {d.ids[i]} ({j[i]}) for {age * 1e3:.1f} ms (limit {self.feedback_timeout * 1e3:.0f} ms)"
+                return (f"no feedback from drive {d.ids[i]} ({j[i]}) for {age * 1e3:.1f} ms "
+                        f"(limit {self.feedback_timeout * 1e3:.0f} ms)")
         if self.mode is Mode.RUNNING:
             over = np.abs(s.dq) > self.velocity_limit
             if over.any():

@@ -209,6 +209,7 @@ def test_malformed_frames_dropped_replies_and_latency_are_survived(rig, protocol
     r.run(1.0, tau=[0.3, 0.0])
     assert r.bridge.mode is Mode.RUNNING, r.bridge.cause
     assert r.drives.unexpected_frames > 50
+    assert r.bridge.missed.min() > 0                # the dropped replies show as missed cycles
     assert r.bridge.last_torque[0] > 0
 
 

@@ -4,7 +4,6 @@ services from a test node. Bounds are generous: 2 shared cores."""
 
 import math
 import os
-import signal
 import subprocess
 import sys
 import time

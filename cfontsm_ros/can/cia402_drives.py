@@ -188,7 +188,8 @@ class Cia402Drives(Drives):
                 if st not in (State.FAULT, State.FAULT_REACTION_ACTIVE):
                     self._resetting[i] = False
             elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE) and not self.faults[i]:
-                self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){self.last_emcy[i] and ', ' + self.last_emcy[i]}"
+                emcy = f", {self.last_emcy[i]}" if self.last_emcy[i] else ""
+                self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){emcy}"
             elif st is None:
                 self.faults[i] = f"drive {self.ids[i]}: statusword 0x{sw:04X} is no CiA 402 state"
 

@@ -169,7 +169,8 @@ class BridgeNode(Node):
             extra = {"last_emcy": d.last_emcy[i] or "none"} if self.hw.protocol == "cia402" else {}
             statuses.append(status(self, f"drive {nid} ({self.hw.joints[i]})", "error" if fault else level,
                                    fault or d.state(i), dict(state=d.state(i), fault=fault or "none",
-                                   frames_in=int(d.frames_in[i]), feedback_age_ms=f"{age * 1e3:.1f}", **extra)))
+                                   frames_in=int(d.frames_in[i]), cycles_missed=int(b.missed[i]),
+                                   feedback_age_ms=f"{age * 1e3:.1f}", **extra)))
         publish_diagnostics(self, self._pub_diag, statuses)
 
     def safe_stop(self) -> None:
