@@ -84,6 +84,7 @@ class ControllerNode(Node):
         self._zero = [0.0] * self.n
         self._stats = LoopStats(1.0 / self.rate_hz)
         self._saturated_ticks = 0
+        self._updates = 0  # law updates run, catch-up steps included
         self._age = math.inf
 
         self.create_subscription(JointState, "joint_states", self._on_state, STREAM_SUB)
@@ -235,6 +236,7 @@ class ControllerNode(Node):
                 for _ in range(steps - 1):
                     ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
+                self._updates += steps
                 tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
                 self._saturated_ticks += bool(ctrl.saturated.any())
                 self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
@@ -262,7 +264,8 @@ class ControllerNode(Node):
             level = "warn"
         values = dict(mode=self._mode.value, cause=self._cause, controller_type=self._kind,
                       target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" for k, v in s.items()},
-                      input_age_ms=f"{self._age * 1e3:.2f}", saturated_ticks=self._saturated_ticks)
+                      input_age_ms=f"{self._age * 1e3:.2f}", saturated_ticks=self._saturated_ticks,
+                      law_updates=self._updates)
         message = self._mode.value + (f": {self._cause}" if self._cause else "")
         publish_diagnostics(self, self._pub_diag, [status(self, "loop", level, message, values)])
 

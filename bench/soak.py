@@ -1,0 +1,154 @@
+"""Soak: the nodes at 1 kHz for a long time, watched for drift, growth and faults.
+The tracking error is the controller's own (``~/state`` row e = q_d - q measured), taken only
+in the first and last window: recording every message of an hour would load the machine it
+measures.
+
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--json F]
+    python bench/soak.py --stack can ...
+
+``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
+emulator, CiA 402 by default, in one process on a virtual CAN bus). After enabling, it
+prints: controller ticks counted against elapsed time x rate (drift; and the law updates,
+which a late tick catches up, up to 5 periods), resident memory of each
+node process after the first window and at the end, compute time per tick (the diagnostics'
+p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen.
+Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+from cfontsm_ros.config import config_dir
+from cfontsm_ros.demo import Recorder, ros_env, start_node, stop_node
+
+
+def rss_mib(pid: int) -> float:
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def start(stack: str, protocol: str, timeout: float) -> dict:
+    cfg = config_dir()
+    procs = {}
+    if stack == "sim":
+        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"])
+    else:
+        procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], [
+            "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}"])
+    procs["controller"] = start_node("controller", [cfg / "controller.yaml"], [f"state_timeout:={timeout}"])
+    return procs
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--stack", choices=["sim", "can"], default="sim")
+    p.add_argument("--protocol", choices=["mit", "cia402"], default="cia402")
+    p.add_argument("--duration", type=float, default=3600.0, help="s after enable")
+    p.add_argument("--window", type=float, default=60.0, help="s: the first and last window compared")
+    p.add_argument("--timeout", type=float, default=0.05, help="state/feedback/command timeouts, s")
+    p.add_argument("--json", help="write the figures here")
+    args = p.parse_args()
+    ros_env()
+    procs = start(args.stack, args.protocol, args.timeout)
+    rec = Recorder(record=False)
+    rate = 1000.0
+    out = {"stack": args.stack, "duration_s": args.duration}
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Float64MultiArray
+    errors, sub = {}, None   # window index -> raw ~/state messages (rows e, s, N_hat x joints)
+
+    def watch(w):
+        """Subscribe to the controller's ~/state for window ``w`` only."""
+        nonlocal sub
+        sub = rec.node.create_subscription(Float64MultiArray, "controller/state",
+                                           lambda raw: errors[w].append(raw), 1000, raw=True)
+        errors[w] = []
+
+    def unwatch():
+        nonlocal sub
+        if sub is not None:
+            rec.node.destroy_subscription(sub)
+            sub = None
+
+    try:
+        for node in (["bridge"] if args.stack == "can" else []) + ["controller"]:
+            for _ in range(60):
+                ok, why = rec.enable(True, node=node, timeout=5.0)
+                if ok:
+                    break
+                rec.spin_for(0.5)
+            else:
+                raise SystemExit(f"{node} did not enable: {why}")
+        t0 = time.monotonic()
+        diag, faults, rss = [], [], {}
+        watch("first")
+        last_print = t0
+        while (now := time.monotonic()) - t0 < args.duration:
+            rec.spin_for(1.0)
+            t = now - t0
+            for name in ("controller: loop", "bridge: bus", "sim_plant: plant"):
+                d = rec.diagnostics.pop(name, None)
+                if d is None:
+                    continue
+                if d.get("mode") == "fault" and (not faults or faults[-1][1] != d.get("cause")):
+                    faults.append((round(t, 1), d.get("cause"), name))
+                if name == "controller: loop":
+                    diag.append((t, int(float(d["ticks"])), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
+                                 int(d["law_updates"])))
+            if sub is not None and "first" in errors and "last" not in errors and t >= args.window:
+                unwatch()
+                rss["warm"] = {n: rss_mib(pr.pid) for n, pr in procs.items()}
+            if sub is None and "last" not in errors and t >= args.duration - args.window:
+                watch("last")
+            if now - last_print > 60:
+                print(f"  {t:.0f} / {args.duration:.0f} s, faults {len(faults)}", file=sys.stderr, flush=True)
+                last_print = now
+        unwatch()
+        rss["end"] = {n: rss_mib(pr.pid) for n, pr in procs.items()}
+    finally:
+        codes = {n: stop_node(pr) for n, pr in reversed(list(procs.items()))}
+        rec.close()
+
+    def rmse(w):
+        e = np.array([deserialize_message(raw, Float64MultiArray).data[:2] for raw in errors[w]])
+        return (np.sqrt(np.mean(e**2, axis=0)) * 1e3).round(3).tolist() if len(e) else []
+
+    d = np.array(diag)
+    first, last = d[d[:, 0] <= args.window], d[d[:, 0] >= d[-1, 0] - args.window]
+    elapsed = d[-1, 0] - d[0, 0]
+    ticks = d[-1, 1] - d[0, 1]
+    updates = d[-1, 4] - d[0, 4]
+    out.update(
+        ticks=int(ticks), expected_ticks=int(elapsed * rate), drift=float(1 - ticks / (elapsed * rate)),
+        law_updates=int(updates), law_drift=float(1 - updates / (elapsed * rate)),
+        rss_mib=rss, rss_growth_mib={n: rss["end"][n] - rss.get("warm", rss["end"])[n] for n in procs},
+        compute_first_us=[float(first[:, 2].mean()), float(first[:, 3].mean())],
+        compute_last_us=[float(last[:, 2].mean()), float(last[:, 3].mean())],
+        rmse_first_mrad=rmse("first"), rmse_last_mrad=rmse("last"),
+        faults=faults, exit_codes=codes)
+    print(f"soak, {args.stack} stack, {elapsed:.0f} s of controller diagnostics")
+    print(f"  ticks {out['ticks']} of {out['expected_ticks']} expected: drift {out['drift']:.3%} (target <= 0.5 %);"
+          f" law updates with catch-up {out['law_updates']}: drift {out['law_drift']:.3%}")
+    for n in procs:
+        print(f"  {n}: resident {rss.get('warm', {}).get(n, float('nan')):.1f} MiB after {args.window:g} s, "
+              f"{rss['end'][n]:.1f} MiB at the end (growth {out['rss_growth_mib'][n]:+.1f} MiB)")
+    print(f"  compute per tick p50 / p99: first window {out['compute_first_us'][0]:.0f} / {out['compute_first_us'][1]:.0f} µs,"
+          f" last {out['compute_last_us'][0]:.0f} / {out['compute_last_us'][1]:.0f} µs")
+    print(f"  RMSE first window {out['rmse_first_mrad']} mrad, last {out['rmse_last_mrad']} mrad")
+    print(f"  faults: {faults or 'none'}; exit codes {codes}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
