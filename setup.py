@@ -30,7 +30,7 @@ setup(
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
     ],
     install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
-                      "python-can>=4.3", "canopen>=2.3"],
+                      "python-can>=4.3", "canopen>=2.3", "rosbags>=0.10"],
     extras_require={
         "ros": ROS,
         "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py",
@@ -44,5 +44,6 @@ setup(
         "bridge = cfontsm_ros.nodes.bridge:main",
         "drive_emulator = cfontsm_ros.nodes.drive_emulator:main",
         "emulated_arm = cfontsm_ros.nodes.emulated_arm:main",
+        "recorder = cfontsm_ros.nodes.recorder:main",
     ]},
 )

@@ -1,6 +1,7 @@
 """``cfontsm``: the package's command line (offline tools; no ROS needed).
 
-    cfontsm demo [--duration 20] [--json F]
+    cfontsm demo [--duration 20] [--json F] [--emulate mit|cia402] [--record DIR]
+    cfontsm plot BAG [--out DIR]
     cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
     cfontsm tune --controller NAME --scenario FILE --budget N --seed S --out FILE
 """
@@ -67,7 +68,15 @@ def _demo(args) -> int:
     from .demo import demo
 
     demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
-         args.feedback, rate_hz=args.rate)
+         args.feedback, rate_hz=args.rate, record=args.record)
+    return 0
+
+
+def _plot(args) -> int:
+    from .bag import plot_bag
+
+    for path in plot_bag(args.bag, args.out):
+        print(path)
     return 0
 
 
@@ -90,7 +99,12 @@ def main(argv=None) -> int:
     d.add_argument("--feedback", choices=["link", "motor"], default="link",
                    help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
     d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
+    d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
     d.set_defaults(func=_demo)
+    b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag")
+    b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter)")
+    b.add_argument("--out", default="plots", help="directory for the plots (default plots)")
+    b.set_defaults(func=_plot)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
     c.add_argument("--scenario", action="append", required=True,
                    help="scenario YAML, or the name of a shipped one (repeat for more)")

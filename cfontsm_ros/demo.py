@@ -195,6 +195,16 @@ def analyse(data: dict, t_from: float) -> dict:
     }
 
 
+def plot_analysis(res: dict, out_dir, title: str) -> list:
+    """The offline comparison's tracking, error and torque plots from :func:`analyse`'s result."""
+    from .plots import plot_runs
+    from .sim import Run
+    t = np.array(res["t"])
+    run = Run(t, np.array(res["q"]), np.array(res["q_d"]), np.array(res["tau"]),
+              np.zeros((len(t), 2)), np.zeros((len(t), 2), bool), False)
+    return plot_runs(Path(out_dir), title, {"controller": run})
+
+
 def _check_alive(names, procs) -> None:
     dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
             for n, p in zip(names, procs) if p.poll() is not None]
@@ -204,11 +214,12 @@ def _check_alive(names, procs) -> None:
 
 def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
          controller_type: str | None = None, state_timeout: float = 0.05, emulate: str | None = None,
-         feedback: str = "link", arm_params=(), rate_hz: float | None = None) -> dict:
+         feedback: str = "link", arm_params=(), rate_hz: float | None = None, record=None) -> dict:
     """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller +
     emulated_arm (bridge + drive_emulator on a virtual CAN bus), and measure them from the
     topics. ``feedback``: what the emulated drives' encoders see (link or motor); ``rate_hz``
-    overrides the controller's and the bridge's rate."""
+    overrides the controller's and the bridge's rate; ``record``: a bag directory for the run's
+    topics (the ``recorder`` node)."""
     ros_env()
     cfg = config_dir()
     if emulate:
@@ -223,6 +234,11 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         extra.append(f"controller_type:={controller_type}")
     procs.insert(0, start_node("controller", [cfg / "controller.yaml", *controller_params], extra))
     names.insert(0, "controller")
+    if record:  # stopped last, so it keeps the nodes' last messages
+        topics = ["joint_states", "motor_torque_cmd", "controller/reference", "controller/state", "/diagnostics"]
+        procs.append(start_node("recorder", extra=[f"path:={Path(record).resolve()}",
+                                                   f"topics:=[{','.join(topics)}]"]))
+        names.append("recorder")
     rec = Recorder()
     try:
         if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
@@ -268,14 +284,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
           f" compute p99 {diag.get('compute_p99_us', '?')} µs, overruns {diag.get('overruns', '?')},"
           f" mode {diag.get('mode', '?')}; exit codes {codes}")
     if plot_dir:
-        from .plots import plot_runs
-        from .sim import Run
-        t = np.array(res["t"])
-        run = Run(t, np.array(res["q"]), np.array(res["q_d"]), np.array(res["tau"]),
-                  np.zeros((len(t), 2)), np.zeros((len(t), 2), bool), False)
         title = f"controller + bridge + {emulate} drive emulator" if emulate else "controller + sim_plant"
-        paths = plot_runs(Path(plot_dir), f"demo: {title} over ROS 2", {"controller": run})
-        summary["plots"] = [str(p) for p in paths]
+        summary["plots"] = [str(p) for p in plot_analysis(res, plot_dir, f"demo: {title} over ROS 2")]
         print(f"plots: {', '.join(summary['plots'])}")
     if json_path:
         Path(json_path).write_text(json.dumps(summary, indent=2))

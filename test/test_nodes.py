@@ -16,75 +16,8 @@ import pytest
 if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
     pytest.importorskip("rclpy")
 
-from cfontsm_ros.config import config_dir  # noqa: E402
-from cfontsm_ros.demo import Recorder, analyse, start_node, stop_node  # noqa: E402
-
-CFG = config_dir()
-
-
-@pytest.fixture(scope="module")
-def rec():
-    r = Recorder()
-    yield r
-    r.close()
-
-
-@pytest.fixture
-def nodes():
-    procs = []
-
-    def start(name, params=(), extra=()):
-        p = start_node(name, params, extra)
-        procs.append(p)
-        return p
-
-    yield start
-    for p in procs:
-        if p.poll() is None:
-            os.kill(p.pid, signal.SIGCONT)
-        stop_node(p)
-
-
-def clear(rec):
-    for v in (*rec.data.values(), *rec.raw.values()):
-        v.clear()
-    rec.diagnostics.clear()
-
-
-def wait_for(rec, cond, timeout, what):
-    assert rec.spin_for(timeout, until=cond), f"timed out after {timeout} s waiting for {what}"
-
-
-def enable(rec, timeout=20.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        ok, why = rec.enable(True)
-        if ok:
-            return
-        rec.spin_for(0.3)
-    raise AssertionError(f"enable failed: {why}")
-
-
-def diag(rec, name="controller: loop"):
-    rec.diagnostics.pop(name, None)
-    wait_for(rec, lambda: name in rec.diagnostics, 5.0, f"diagnostics '{name}'")
-    return rec.diagnostics[name]
-
-
-def start_loop(rec, nodes, run=True):
-    """sim_plant and controller up, joint states flowing, the controller enabled if ``run``."""
-    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    # 50 ms: this shared 2-core machine can stall a process for over 20 ms
-    ctrl = nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.05"])
-    clear(rec)
-    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
-    if run:
-        enable(rec)
-    return plant, ctrl
-
-
-def last_cmd(rec):
-    return rec.decode()["motor_torque_cmd"][-1][2] if rec.decode()["motor_torque_cmd"] else None
+from cfontsm_ros.demo import analyse, start_node, stop_node  # noqa: E402
+from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for  # noqa: E402
 
 
 def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
@@ -173,36 +106,15 @@ def test_bad_joint_state_faults_without_non_finite_command(rec, nodes, bad, caus
         rec.node.destroy_publisher(pub)
 
 
-def _set_params(rec, params, node="controller"):
-    from rcl_interfaces.srv import GetParameters, SetParameters
-    from rclpy.parameter import Parameter
-
-    cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
-    get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
-    try:
-        assert cli.wait_for_service(timeout_sec=20.0)
-        fut = cli.call_async(SetParameters.Request(
-            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]))
-        wait_for(rec, fut.done, 10.0, "set_parameters")
-        results = fut.result().results
-        fut = get.call_async(GetParameters.Request(names=list(params)))
-        wait_for(rec, fut.done, 10.0, "get_parameters")
-        values = [list(v.double_array_value) or v.double_value for v in fut.result().values]
-        return results, values
-    finally:
-        rec.node.destroy_client(cli)
-        rec.node.destroy_client(get)
-
-
 def test_parameter_sets_like_ros2_param_set(rec, nodes):
     nodes("controller", [CFG / "controller.yaml"])
-    results, values = _set_params(rec, {"cfontsm.lambda1": [1.5, 0.5]})
+    results, values = set_params(rec, {"cfontsm.lambda1": [1.5, 0.5]})
     assert not results[0].successful and "cfontsm.lambda1[0]" in results[0].reason, results[0].reason
     assert values[0] != [1.5, 0.5]
-    results, values = _set_params(rec, {"cfontsm.k1": [42.0, 43.0]})
+    results, values = set_params(rec, {"cfontsm.k1": [42.0, 43.0]})
     assert results[0].successful, results[0].reason
     assert values[0] == [42.0, 43.0]
-    results, _ = _set_params(rec, {"controller_type": "lqr"})
+    results, _ = set_params(rec, {"controller_type": "lqr"})
     assert not results[0].successful and "controller_type" in results[0].reason
 
 

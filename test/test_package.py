@@ -29,7 +29,7 @@ def test_runtime_dependencies_declared_in_both_places():
     setup = (ROOT / "setup.py").read_text()
     rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML",
                      "python3-matplotlib": "matplotlib", "python3-can": "python-can",
-                     "python3-canopen": "canopen"}
+                     "python3-canopen": "canopen", "python3-rosbags-pip": "rosbags"}
     for rosdep, pip_name in rosdep_to_pip.items():
         assert rosdep in exec_deps and f'"{pip_name}' in setup
 

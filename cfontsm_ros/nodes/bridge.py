@@ -24,6 +24,7 @@ from ..can.cia402_drives import Cia402Drives
 from ..can.mit_drives import MitDrives
 from ..supervisor import LoopStats, Mode
 from .common import STEADY, STREAM_PUB, STREAM_SUB, declare_executor, descriptor, publish_diagnostics, run, status
+from .recorder import start_recording
 from .hardware import declare_hardware
 
 
@@ -82,6 +83,7 @@ class BridgeNode(Node):
         self.create_timer(1.0 / self.rate_hz, self._cycle, clock=STEADY)
         self.create_timer(0.1, self._check_commanders, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
         self.get_logger().info(f"{hw.protocol} drives {hw.node_ids} for {hw.joints} on "
                                f"{hw.interface}:{hw.channel} at {self.rate_hz:g} Hz; disabled until ~/enable")
 

@@ -91,12 +91,16 @@ def run(node_factory, args=None) -> int:
     for node in nodes:
         executor.add_node(node)
     try:
-        executor.spin()
+        while True:  # wakes at least every 0.1 s, so a signal is seen with no traffic at all
+            executor.spin_once(timeout_sec=0.1)
     except KeyboardInterrupt:
         pass
     finally:
         for node in reversed(nodes):
             node.safe_stop()
+            if getattr(node, "recording", None) is not None:
+                from .recorder import stop_recording
+                stop_recording(node)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

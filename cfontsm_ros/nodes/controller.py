@@ -29,6 +29,7 @@ from ..control.gains import validate
 from ..supervisor import JointMap, LoopStats, Mode, check_state
 from ..trajectory import BlendIn, Sinusoids, Spline
 from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .recorder import start_recording
 
 SIGNALS = ("e", "s", "N_hat")
 
@@ -102,6 +103,7 @@ class ControllerNode(Node):
             MultiArrayDimension(label="joint:" + ",".join(self.joints), size=self.n, stride=self.n)]
         self.create_timer(1.0 / self.rate_hz, self._tick, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        start_recording(self, ["joint_states", "motor_torque_cmd", "controller/reference", "controller/state", "diagnostics"])
         self._autostart = self.get_parameter("autostart").value
         self.get_logger().info(f"{self._kind} on {self.joints} at {self.rate_hz:g} Hz; "
                                f"{'autostart' if self._autostart else 'disabled until ~/enable'}")

@@ -2,8 +2,9 @@
 
 On a steady timer at ``rate_hz`` it applies the newest ``motor_torque_cmd`` (sensor_msgs/
 JointState, ``effort`` in N m, joints matched by name) if it is fresh, finite and complete,
-else zero torque; steps the plant model; and publishes ``joint_states`` (position from the
-encoder model, velocity as a drive reports it, effort the torque applied). ``~/reset``
+else zero torque (also while two nodes publish commands); steps the plant model; and
+publishes ``joint_states`` (position from the encoder model, velocity as a drive reports it,
+effort the torque applied). ``~/reset``
 (std_srvs/Trigger) puts the arm back at rest at ``initial_q``. Diagnostics on /diagnostics.
 """
 
@@ -22,6 +23,7 @@ from std_srvs.srv import Trigger
 from ..plant import Actuator, Encoder, reference_arm
 from ..supervisor import JointMap, LoopStats
 from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .recorder import start_recording
 
 
 class SimPlantNode(Node):
@@ -59,6 +61,7 @@ class SimPlantNode(Node):
         self._cause = "no command yet"
         self._stats = LoopStats(self.dt)
         self._zero_ticks = 0
+        self._commanders = 0
         self._reset()
 
         self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
@@ -68,6 +71,8 @@ class SimPlantNode(Node):
         self._msg = JointState(name=self.joints)
         self.create_timer(self.dt, self._tick, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
+        start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
+        self.create_timer(0.1, self._count_commanders, clock=STEADY)
         self.get_logger().info(f"reference arm on {self.joints} at {self.rate_hz:g} Hz")
 
     def _reset(self) -> None:
@@ -83,6 +88,9 @@ class SimPlantNode(Node):
         response.success, response.message = True, f"at rest at {self.q0.tolist()}"
         return response
 
+    def _count_commanders(self) -> None:
+        self._commanders = self.count_publishers("motor_torque_cmd")
+
     def _on_cmd(self, msg: JointState) -> None:
         self._cmd = msg
 
@@ -92,6 +100,8 @@ class SimPlantNode(Node):
         if msg is None:
             return np.zeros(2)
         try:
+            if self._commanders > 1:
+                raise ValueError(f"{self._commanders} publishers on motor_torque_cmd (two commanders)")
             if len(msg.effort) != len(msg.name):
                 raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
             age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)

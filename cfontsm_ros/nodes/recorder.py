@@ -1,0 +1,112 @@
+"""``recorder`` node: the package's topics into a crash-safe rosbag2 bag (MCAP), see
+:mod:`cfontsm_ros.record`. Parameters: ``path`` (the bag directory, must not exist),
+``topics`` (names from :data:`TYPES`), ``split_s``. Subscriptions are raw (no deserialising)
+and reliable with deep queues, so a message that reaches this process is kept. SIGINT closes
+the last file; after a SIGKILL the bag holds all but the last ``split_s``.
+"""
+
+from __future__ import annotations
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ..record import BagWriter
+from .common import declare_executor, descriptor, run
+
+TYPES = {  # by name without the leading slash
+    "joint_states": JointState, "motor_torque_cmd": JointState, "controller/reference": JointState,
+    "controller/state": Float64MultiArray, "drive_emulator/plant_state": JointState,
+    "diagnostics": DiagnosticArray,
+}
+DEFAULT_TOPICS = ["joint_states", "motor_torque_cmd", "controller/reference", "controller/state", "diagnostics"]
+QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+
+
+def start_recording(node, topics) -> None:
+    """The ``record`` parameter of a node: when set, a ``recorder`` child process writes
+    ``topics`` into that bag. It is told to stop (SIGINT) when the node stops or dies, even
+    by SIGKILL (Linux PR_SET_PDEATHSIG), so its bag is then complete."""
+    import ctypes
+    import signal
+    import subprocess
+    import sys
+
+    path = node.declare_parameter("record", "", descriptor(
+        "write the node's topics to a rosbag2 (MCAP) bag in this new directory; empty: off",
+        read_only=True)).value
+    node.recording = None
+    if not path:
+        return
+
+    def die_with_parent():
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
+
+    names = ["/" + t.lstrip("/") for t in topics]
+    before = [node.count_subscribers(t) for t in names]
+    node.recording = subprocess.Popen(
+        [sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-r", f"__node:={node.get_name()}_recorder",
+         "-p", f"path:={path}", "-p", f"topics:=[{','.join(t.lstrip('/') for t in topics)}]"],
+        preexec_fn=die_with_parent)
+    # start-up waits until the recorder listens, so it misses none of this node's messages
+    end = time.monotonic() + 20.0
+    while any(node.count_subscribers(t) <= b for t, b in zip(names, before)):
+        if node.recording.poll() is not None or time.monotonic() > end:
+            raise RuntimeError(f"parameter 'record' = {path!r}: the recorder did not start "
+                               f"(exit {node.recording.poll()})")
+        time.sleep(0.05)
+
+
+def stop_recording(node) -> None:
+    p = getattr(node, "recording", None)
+    if p is not None and p.poll() is None:
+        p.send_signal(2)
+        try:
+            p.wait(10)
+        except Exception:
+            p.kill()
+
+
+def type_name(cls) -> str:
+    module = cls.__module__.split(".")[0]
+    return f"{module}/msg/{cls.__name__}"
+
+
+class RecorderNode(Node):
+    def __init__(self):
+        super().__init__("recorder")
+        declare_executor(self)
+        path = self.declare_parameter("path", "", descriptor("bag directory (must not exist)", read_only=True)).value
+        topics = list(self.declare_parameter("topics", DEFAULT_TOPICS, descriptor(
+            "topics to record", read_only=True, constraints=f"from {sorted(TYPES)}")).value)
+        split_s = self.declare_parameter("split_s", 1.0, descriptor("seconds per file", 0.1, 60.0, read_only=True)).value
+        if not path:
+            raise ValueError("parameter 'path': the bag directory to write")
+        unknown = [t for t in topics if t.lstrip("/") not in TYPES]
+        if unknown:
+            raise ValueError(f"parameter 'topics': unknown {unknown}; known: {sorted(TYPES)}")
+        types = {"/" + t.lstrip("/"): TYPES[t.lstrip("/")] for t in topics}  # as ros2 bag names them
+        self.bag = BagWriter(path, {t: type_name(c) for t, c in types.items()}, split_s)
+        for t, c in types.items():
+            self.create_subscription(c, t, self._writer(t), QOS, raw=True)
+        self.get_logger().info(f"recording {topics} into {path}")
+
+    def _writer(self, name: str):
+        def write(raw: bytes) -> None:
+            self.bag.write(name, time.time_ns(), raw)
+        return write
+
+    def safe_stop(self) -> None:
+        self.bag.close()
+
+
+def main(args=None) -> int:
+    return run(RecorderNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,71 @@
+"""Helpers of the tests that run nodes as processes (the fixtures are in conftest.py)."""
+
+import time
+
+from cfontsm_ros.config import config_dir
+
+CFG = config_dir()
+
+
+def clear(rec):
+    for v in (*rec.data.values(), *rec.raw.values()):
+        v.clear()
+    rec.diagnostics.clear()
+
+
+def wait_for(rec, cond, timeout, what):
+    assert rec.spin_for(timeout, until=cond), f"timed out after {timeout} s waiting for {what}"
+
+
+def enable(rec, timeout=20.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        ok, why = rec.enable(True)
+        if ok:
+            return
+        rec.spin_for(0.3)
+    raise AssertionError(f"enable failed: {why}")
+
+
+def diag(rec, name="controller: loop"):
+    rec.diagnostics.pop(name, None)
+    wait_for(rec, lambda: name in rec.diagnostics, 5.0, f"diagnostics '{name}'")
+    return rec.diagnostics[name]
+
+
+def start_loop(rec, nodes, run=True):
+    """sim_plant and controller up, joint states flowing, the controller enabled if ``run``."""
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    # 50 ms: this shared 2-core machine can stall a process for over 20 ms
+    ctrl = nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.05"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+    if run:
+        enable(rec)
+    return plant, ctrl
+
+
+def last_cmd(rec):
+    return rec.decode()["motor_torque_cmd"][-1][2] if rec.decode()["motor_torque_cmd"] else None
+
+
+
+def set_params(rec, params, node="controller"):
+    from rcl_interfaces.srv import GetParameters, SetParameters
+    from rclpy.parameter import Parameter
+
+    cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
+    get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
+    try:
+        assert cli.wait_for_service(timeout_sec=20.0)
+        fut = cli.call_async(SetParameters.Request(
+            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]))
+        wait_for(rec, fut.done, 10.0, "set_parameters")
+        results = fut.result().results
+        fut = get.call_async(GetParameters.Request(names=list(params)))
+        wait_for(rec, fut.done, 10.0, "get_parameters")
+        values = [list(v.double_array_value) or v.double_value for v in fut.result().values]
+        return results, values
+    finally:
+        rec.node.destroy_client(cli)
+        rec.node.destroy_client(get)

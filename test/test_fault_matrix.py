@@ -1,0 +1,230 @@
+"""The fault matrix against the real processes: each row starts the nodes it needs, injects
+the fault, checks the safe outcome and the way back to running. Rows already covered
+elsewhere are named in the README's table. Bounds are generous: 2 shared cores."""
+
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+from cfontsm_ros.demo import start_node, stop_node  # noqa: E402
+from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for  # noqa: E402
+
+
+def test_plant_stopped_100_ms_then_continued(rec, nodes):
+    plant, _ = start_loop(rec, nodes)          # controller state_timeout 50 ms
+    rec.spin_for(1.0)
+    os.kill(plant.pid, signal.SIGSTOP)
+    time.sleep(0.1)
+    os.kill(plant.pid, signal.SIGCONT)
+    rec.spin_for(0.5)
+    d = diag(rec)
+    assert d["mode"] == "fault" and "stale" in d["cause"], d
+    enable(rec)
+    rec.spin_for(1.0)
+    assert diag(rec)["mode"] == "running"
+
+
+def test_plant_restarted(rec, nodes):
+    plant, _ = start_loop(rec, nodes)
+    rec.spin_for(0.5)
+    plant.kill()
+    plant.wait()
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after the plant died")
+    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states from the new plant")
+    enable(rec)
+    rec.spin_for(1.0)
+    assert diag(rec)["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0
+
+
+class FakeArm:
+    """A test publisher of joint states in place of sim_plant."""
+
+    def __init__(self, rec):
+        from sensor_msgs.msg import JointState
+
+        from cfontsm_ros.nodes.common import STREAM_PUB
+        self.rec, self.JointState = rec, JointState
+        self.pub = rec.node.create_publisher(JointState, "joint_states", STREAM_PUB)
+
+    def send(self, offset_s=0.0, **fields):
+        from rclpy.duration import Duration
+        msg = self.JointState(name=["joint1", "joint2"], position=[-1.0, 0.3], velocity=[0.0, 0.0])
+        for k, v in fields.items():
+            setattr(msg, k, v)
+        now = self.rec.node.get_clock().now()
+        msg.header.stamp = (now + Duration(nanoseconds=int(offset_s * 1e9))).to_msg()
+        self.pub.publish(msg)
+
+    def run_enabled(self, nodes):
+        """A controller (state_timeout 0.5 s: a Python publisher) enabled on good states."""
+        nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.5"])
+        clear(self.rec)
+        end, ok = time.monotonic() + 20, False
+        while time.monotonic() < end and not ok:
+            self.send()
+            self.rec.spin_for(0.01)
+            if len(self.rec.decode()["motor_torque_cmd"]) > 5:
+                ok, _ = self.rec.enable(True, timeout=2.0)
+        assert ok
+        for _ in range(30):
+            self.send()
+            self.rec.spin_for(0.005)
+
+    def close(self):
+        self.rec.node.destroy_publisher(self.pub)
+
+
+@pytest.fixture
+def fake(rec):
+    f = FakeArm(rec)
+    yield f
+    f.close()
+
+
+@pytest.mark.parametrize("offset_s,cause", [(-0.3, "went back"), (5.0, "future")])
+def test_joint_state_stamps_out_of_order_or_in_the_future(rec, nodes, fake, offset_s, cause):
+    fake.run_enabled(nodes)
+    for _ in range(10):
+        fake.send(offset_s=offset_s)
+        rec.spin_for(0.005)
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque")
+    d = diag(rec)
+    assert d["mode"] == "fault" and cause in d["cause"], d
+
+
+def test_joint_states_at_ten_times_the_rate(rec, nodes, fake):
+    fake.run_enabled(nodes)
+    clear(rec)
+    end = time.monotonic() + 2.0
+    sent = 0
+    while time.monotonic() < end:      # as fast as Python publishes: several kHz
+        for _ in range(20):
+            fake.send()
+        sent += 20
+        rec.spin_for(0.001)
+    d = diag(rec)
+    assert d["mode"] == "running", d
+    assert sent / 2.0 > 2000, sent     # well over the 1 kHz the controller runs at
+    cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
+    assert np.isfinite(cmds).all()
+
+
+def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
+    from sensor_msgs.msg import JointState
+    start_loop(rec, nodes)
+    rec.spin_for(0.5)
+    intruder = rec.node.create_publisher(JointState, "motor_torque_cmd", 10)
+    try:
+        wait_for(rec, lambda: (rec.decode() and rec.applied == [0.0, 0.0]), 5.0, "zero applied torque")
+        d = diag(rec, "sim_plant: plant")
+        assert "two commanders" in d["command"], d
+    finally:
+        rec.node.destroy_publisher(intruder)
+    rec.spin_for(1.0)
+    rec.decode()
+    assert rec.applied != [0.0, 0.0]            # the controller's torque applies again
+
+
+def test_burst_of_parameter_sets_while_running(rec, nodes):
+    start_loop(rec, nodes)
+    for k in range(30):
+        results, values = set_params(rec, {"cfontsm.k1": [40.0 + k, 41.0 + k]})
+        assert results[0].successful, results[0].reason
+    assert values[0] == [69.0, 70.0]
+    rec.spin_for(0.5)
+    assert diag(rec)["mode"] == "running"
+
+
+@pytest.mark.parametrize("body,name", [
+    ("controller:\n  ros__parameters:\n    state_timeout: soon\n", "state_timeout"),      # wrong type
+    ("controller:\n  ros__parameters:\n    cfontsm:\n      k1: [-5.0, 1.0]\n", "cfontsm.k1"),  # out of range
+])
+def test_bad_parameter_file_exits_and_sends_nothing(rec, tmp_path, body, name):
+    f = tmp_path / "bad.yaml"
+    f.write_text(body)
+    rec.spin_for(1.0)      # the last test's nodes' final messages are through
+    clear(rec)
+    p = start_node("controller", [f], ["autostart:=true"])
+    out, _ = p.communicate(timeout=60)
+    rec.spin_for(0.5)
+    assert p.returncode != 0 and name in out, out
+    assert not rec.decode()["motor_torque_cmd"]    # nothing ever reached a motor
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("mode", ["disabled", "running", "fault"])
+def test_signals_in_each_mode_end_with_zero_torque(rec, nodes, sig, mode):
+    plant, ctrl = start_loop(rec, nodes, run=mode != "disabled")
+    rec.spin_for(0.5)
+    if mode == "fault":
+        os.kill(plant.pid, signal.SIGSTOP)
+        wait_for(rec, lambda: diag(rec)["mode"] == "fault", 5.0, "fault")
+        os.kill(plant.pid, signal.SIGCONT)
+    assert diag(rec)["mode"] == mode
+    clear(rec)
+    ctrl.send_signal(sig)
+    assert ctrl.wait(10) == 0
+    rec.spin_for(0.3)
+    assert last_cmd(rec) == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("fault,expect", [
+    ("fault.drop_fraction:=0.1", "running"),
+    ("fault.malformed_hz:=200.0", "running"),
+    ("fault.silent_at:=12.0", "fault"),   # s after the emulator started: after the enable
+    ("fault.fault_at:=12.0", "fault"),
+])
+def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
+    """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled."""
+    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, "bridge:feedback_timeout:=0.1"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+    ok, why = rec.enable(True, node="bridge")
+    assert ok, why
+    if expect == "fault":
+        wait_for(rec, lambda: rec.diagnostics.get("bridge: bus", {}).get("mode") == "fault", 20.0, "the fault")
+    else:
+        rec.spin_for(3.0)
+    d = diag(rec, "bridge: bus")
+    assert d["mode"] == expect, d
+    if "malformed" in fault:
+        assert int(d["unexpected_frames"]) > 100, d
+    if "silent" in fault:
+        assert "no feedback" in d["cause"] or "heartbeat" in d["cause"], d
+    if "fault_at" in fault:
+        assert "EMCY 0x2310" in d["cause"], d
+        from std_srvs.srv import Trigger
+        ok, msg = rec.call("bridge/reset_fault", Trigger, Trigger.Request())
+        assert ok, msg
+        assert rec.enable(True, node="bridge")[0]
+        rec.spin_for(0.5)
+        assert diag(rec, "bridge: bus")["mode"] == "running"
+
+
+def test_can_bus_error_frame_faults_the_bridge(rec):
+    """An error frame from a third node on the bus (bridge and emulator as processes)."""
+    import can
+
+    from cfontsm_ros.demo import start_hardware
+    procs = start_hardware("mit", ["bridge:feedback_timeout:=0.2"])
+    try:
+        clear(rec)
+        wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+        assert rec.enable(True, node="bridge")[0]
+        channel = [a for a in procs[0].args if a.startswith("can.channel:=")][0].split(":=", 1)[1]
+        with can.Bus(interface="remote", channel=channel) as bus:
+            bus.send(can.Message(arbitration_id=0x040, is_error_frame=True, data=bytes(8)))
+            rec.spin_for(0.5)
+        d = diag(rec, "bridge: bus")
+        assert d["mode"] == "fault" and "bus-off" in d["cause"], d
+    finally:
+        for p in procs:
+            stop_node(p)

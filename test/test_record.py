@@ -1,0 +1,89 @@
+"""Run records: crash-safe rosbag2 bags (MCAP) written through rosbags, read back with
+rosbags, from the demo, from a node's ``record`` parameter, and after a SIGKILL."""
+
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+from rosbags.rosbag2 import Reader
+
+from cfontsm_ros.record import BagWriter
+
+
+def cdr_joint_state(i: int) -> bytes:
+    from cfontsm_ros.record import TYPESTORE
+    JS = TYPESTORE.types["sensor_msgs/msg/JointState"]
+    Header, Time = TYPESTORE.types["std_msgs/msg/Header"], TYPESTORE.types["builtin_interfaces/msg/Time"]
+    m = JS(header=Header(stamp=Time(sec=i, nanosec=0), frame_id=""), name=["joint1"],
+           position=np.array([float(i)]), velocity=np.array([0.0]), effort=np.array([0.0]))
+    return TYPESTORE.serialize_cdr(m, "sensor_msgs/msg/JointState")
+
+
+def test_bag_survives_a_crash_with_all_but_the_open_file(tmp_path):
+    bag = BagWriter(tmp_path / "run", {"/joint_states": "sensor_msgs/msg/JointState"}, split_s=1.0)
+    t0 = 1_700_000_000_000_000_000
+    for i in range(250):                      # 2.5 s at 100 Hz; never closed, as after SIGKILL
+        bag.write("/joint_states", t0 + i * 10_000_000, cdr_joint_state(i))
+    with Reader(tmp_path / "run") as r:
+        msgs = list(r.messages())
+        assert r.message_count == len(msgs) == 200          # the two finished files
+        assert [c.topic for c in r.connections] == ["/joint_states"]
+    bag.close()
+    with Reader(tmp_path / "run") as r:
+        assert r.message_count == 250 and r.start_time == t0
+        assert r.end_time - t0 in (249 * 10_000_000, 249 * 10_000_000 + 1)  # rosbags: end exclusive
+
+
+def test_bag_never_overwrites(tmp_path):
+    (tmp_path / "run").mkdir()
+    with pytest.raises(FileExistsError):
+        BagWriter(tmp_path / "run", {"/joint_states": "sensor_msgs/msg/JointState"})
+
+
+ros = pytest.mark.skipif(os.environ.get("CFONTSM_REQUIRE_ROS") != "1" and not __import__("importlib").util.find_spec("rclpy"),
+                         reason="needs rclpy")
+
+
+@ros
+def test_demo_record_holds_what_the_nodes_published(tmp_path):
+    from cfontsm_ros.bag import read_bag
+    from cfontsm_ros.demo import demo
+    s = demo(duration=3.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json")
+    assert s["exit_codes"]["recorder"] == 0
+    with Reader(tmp_path / "demo_bag") as r:
+        counts = {c.topic: c.msgcount for c in r.connections}
+    assert set(counts) == {"/joint_states", "/motor_torque_cmd", "/controller/reference", "/controller/state",
+                           "/diagnostics"}
+    assert counts["/motor_torque_cmd"] > 2000 and counts["/diagnostics"] >= 3, counts
+    data = read_bag(tmp_path / "demo_bag")
+    assert len(data["reference"]) == counts["/controller/reference"]
+
+
+@ros
+def test_node_record_parameter_and_sigkill(tmp_path):
+    """sim_plant records through its ``record`` parameter; the recorder is SIGKILLed
+    mid-run and its bag still opens with all but the last second."""
+    from cfontsm_ros.config import config_dir
+    from cfontsm_ros.demo import ros_env, start_node, stop_node
+    ros_env()
+    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={tmp_path / 'plant_bag'}"])
+    try:
+        deadline = time.monotonic() + 30
+        while not (tmp_path / "plant_bag" / "metadata.yaml").exists():   # the first second is done
+            assert time.monotonic() < deadline and plant.poll() is None, plant.stdout.read()
+            time.sleep(0.2)
+        time.sleep(2.5)
+        import subprocess
+        pid = int(subprocess.run(["pgrep", "-f", f"path:={tmp_path / 'plant_bag'}"], capture_output=True,
+                                 text=True).stdout.split()[0])
+        t_kill = time.time_ns()
+        os.kill(pid, signal.SIGKILL)
+        with Reader(tmp_path / "plant_bag") as r:
+            end = r.end_time
+            counts = {c.topic: c.msgcount for c in r.connections}
+        assert (t_kill - end) / 1e9 < 1.5, (t_kill - end) / 1e9   # all but about the last second
+        assert counts["/joint_states"] > 1500, counts
+    finally:
+        assert stop_node(plant) == 0
