@@ -59,6 +59,9 @@ def test_demo_record_holds_what_the_nodes_published(tmp_path):
     assert counts["/motor_torque_cmd"] > 2000 and counts["/diagnostics"] >= 3, counts
     data = read_bag(tmp_path / "demo_bag")
     assert len(data["reference"]) == counts["/controller/reference"]
+    from cfontsm_ros.cli import main
+    assert main(["plot", str(tmp_path / "demo_bag"), "--out", str(tmp_path / "plots")]) == 0
+    assert {f.name for f in (tmp_path / "plots").iterdir()} == {"tracking.png", "errors.png", "torques.png"}
 
 
 @ros
