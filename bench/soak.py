@@ -11,7 +11,8 @@ emulator, CiA 402 by default, in one process on a virtual CAN bus). After enabli
 prints: controller ticks counted against elapsed time x rate (drift; and the law updates,
 which a late tick catches up, up to 5 periods), resident memory of each
 node process after the first window and at the end, compute time per tick (the diagnostics'
-p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen.
+p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen
+(each is counted and the node enabled again, so the run goes on).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
 """
 
@@ -99,8 +100,15 @@ def main():
                 d = rec.diagnostics.pop(name, None)
                 if d is None:
                     continue
-                if d.get("mode") == "fault" and (not faults or faults[-1][1] != d.get("cause")):
+                if d.get("mode") == "fault":  # counted, then enabled again so the run goes on
                     faults.append((round(t, 1), d.get("cause"), name))
+                    node = name.split(":")[0]
+                    if node in ("controller", "bridge"):
+                        if node == "bridge":
+                            from std_srvs.srv import Trigger
+                            rec.call("bridge/reset_fault", Trigger, Trigger.Request(), 5.0)
+                            rec.enable(True, node="bridge", timeout=5.0)
+                        rec.enable(True, node="controller", timeout=5.0)
                 if name == "controller: loop":
                     diag.append((t, int(float(d["ticks"])), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
                                  int(d["law_updates"])))
