@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import Recorder, ros_env, start_node, stop_node
+from cfontsm_ros.demo import Recorder, enable_nodes, ros_env, start_node, stop_node
 
 
 def rss_mib(pid: int) -> float:
@@ -81,14 +81,7 @@ def main():
             sub = None
 
     try:
-        for node in (["bridge"] if args.stack == "can" else []) + ["controller"]:
-            for _ in range(60):
-                ok, why = rec.enable(True, node=node, timeout=5.0)
-                if ok:
-                    break
-                rec.spin_for(0.5)
-            else:
-                raise SystemExit(f"{node} did not enable: {why}")
+        enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60)
         t0 = time.monotonic()
         diag, faults, rss = [], [], {}
         watch("first")

@@ -205,6 +205,20 @@ def plot_analysis(res: dict, out_dir, title: str) -> list:
     return plot_runs(Path(out_dir), title, {"controller": run})
 
 
+def enable_nodes(rec: Recorder, nodes, tries: int = 20, check=lambda: None) -> None:
+    """Call ``<node>/enable`` for each node in order, retrying: a node may not have matched
+    its inputs yet. ``check`` runs before each try (raise to give up)."""
+    for node in nodes:
+        for _ in range(tries):
+            check()
+            ok, why = rec.enable(True, node=node, timeout=5.0)
+            if ok:
+                break
+            rec.spin_for(0.5)
+        else:
+            raise RuntimeError(f"{node} did not enable: {why}")
+
+
 def _check_alive(names, procs) -> None:
     dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
             for n, p in zip(names, procs) if p.poll() is not None]
@@ -244,16 +258,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
             _check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
-        nodes = ["bridge", "controller"] if emulate else ["controller"]
-        for node in nodes:
-            for _ in range(20):  # a node may not have matched joint_states yet
-                _check_alive(names, procs)
-                ok, why = rec.enable(True, node=node, timeout=5.0)
-                if ok:
-                    break
-                rec.spin_for(0.5)
-            else:
-                raise RuntimeError(f"{node} did not enable: {why}")
+        enable_nodes(rec, ["bridge", "controller"] if emulate else ["controller"],
+                     check=lambda: _check_alive(names, procs))
         rec.decode()
         for v in rec.data.values():
             v.clear()
