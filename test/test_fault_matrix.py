@@ -110,7 +110,12 @@ def test_joint_states_at_ten_times_the_rate(rec, nodes, fake):
             fake.send()
         sent += 20
         rec.spin_for(0.001)
-    d = diag(rec)
+    rec.diagnostics.pop("controller: loop", None)
+    end = time.monotonic() + 5.0
+    while "controller: loop" not in rec.diagnostics and time.monotonic() < end:
+        fake.send()                    # keep the state fresh until the next diagnostics
+        rec.spin_for(0.005)
+    d = rec.diagnostics["controller: loop"]
     assert d["mode"] == "running", d
     assert sent / 2.0 > 2000, sent     # well over the 1 kHz the controller runs at
     cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
