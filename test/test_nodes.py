@@ -203,6 +203,8 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
 
     try:
         wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+        # a node of an earlier test still shutting down must not command this plant
+        wait_for(rec, lambda: rec.node.count_publishers("motor_torque_cmd") == 1, 15, "only this test commanding")
         good = dict(name=["joint2", "joint1"], effort=[0.5, 1.0])
         assert applied_after(good) == [1.0, 0.5]  # matched by name
         for bad in (dict(good, effort=[math.nan, 1.0]), dict(good, name=["joint2", "wrist"]),
