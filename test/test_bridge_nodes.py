@@ -19,8 +19,8 @@ from cfontsm_ros.demo import Recorder, ros_env, start_hardware, stop_node  # noq
 
 CFG = config_dir()
 PROTOCOLS = ("mit", "cia402")
-# behaviour, not timing: a websocket relay on 2 shared cores can stall a frame for 50 ms
-SLACK = ["bridge:feedback_timeout:=0.2", "bridge:command_timeout:=0.2"]
+# behaviour, not timing: a websocket relay on 2 shared cores stalls frames for 200 ms at times
+SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0"]
 
 
 @pytest.fixture(scope="module")
