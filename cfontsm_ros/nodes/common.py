@@ -67,12 +67,17 @@ def make_executor(kind: str):
 def run(node_factory, args=None) -> int:
     """``main()`` of a node: rclpy parses ``--ros-args``; SIGINT and SIGTERM end the spin with
     the context still valid, so the node can send its last (safe) command, then exit 0.
+    The signal handler only sets a flag that the loop reads between two ``spin_once``: an
+    exception raised from it could land inside rclpy's message conversion and come out as
+    some other error (seen: a RuntimeError from pybind11, exit 1).
     A node that cannot start (bad parameters) exits 1 with the reason on stderr.
     ``node_factory`` may return a list of nodes to spin in one process; they stop last first."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
 
+    stopping = []
+
     def stop(signum, frame):
-        raise KeyboardInterrupt
+        stopping.append(signum)
 
     signal.signal(signal.SIGINT, stop)
     signal.signal(signal.SIGTERM, stop)
@@ -91,10 +96,8 @@ def run(node_factory, args=None) -> int:
     for node in nodes:
         executor.add_node(node)
     try:
-        while True:  # wakes at least every 0.1 s, so a signal is seen with no traffic at all
+        while not stopping:  # wakes at least every 0.1 s, so a signal is seen with no traffic at all
             executor.spin_once(timeout_sec=0.1)
-    except KeyboardInterrupt:
-        pass
     finally:
         for node in reversed(nodes):
             node.safe_stop()
