@@ -103,8 +103,8 @@ def main():
                             rec.enable(True, node="bridge", timeout=5.0)
                         rec.enable(True, node="controller", timeout=5.0)
                 if name == "controller: loop":
-                    diag.append((t, int(float(d["ticks"])), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
-                                 int(d["law_updates"])))
+                    diag.append((t, int(d["ticks"]), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
+                                 int(d["law_updates"]), float(d["steady_time_s"])))
             if sub is not None and "first" in errors and "last" not in errors and t >= args.window:
                 unwatch()
                 rss["warm"] = {n: rss_mib(pr.pid) for n, pr in procs.items()}
@@ -125,7 +125,7 @@ def main():
 
     d = np.array(diag)
     first, last = d[d[:, 0] <= args.window], d[d[:, 0] >= d[-1, 0] - args.window]
-    elapsed = d[-1, 0] - d[0, 0]
+    elapsed = d[-1, 5] - d[0, 5]  # the controller's own clock, when it counted the ticks
     ticks = d[-1, 1] - d[0, 1]
     updates = d[-1, 4] - d[0, 4]
     out.update(

@@ -48,7 +48,7 @@ def publish_diagnostics(node, publisher, statuses) -> None:
 EXECUTORS = ("single", "events")
 
 
-def declare_executor(node, default: str = "single") -> None:
+def declare_executor(node, default: str = "events") -> None:
     node.declare_parameter("executor", default, descriptor(
         "rclpy executor: single (SingleThreadedExecutor) or events (experimental EventsExecutor)",
         read_only=True, constraints=f"one of {list(EXECUTORS)}"))

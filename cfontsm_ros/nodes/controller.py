@@ -265,7 +265,9 @@ class ControllerNode(Node):
         if self._mode == Mode.RUNNING and s["rate_hz"] < 0.9 * self.rate_hz:
             level = "warn"
         values = dict(mode=self._mode.value, cause=self._cause, controller_type=self._kind,
-                      target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" for k, v in s.items()},
+                      target_rate_hz=f"{self.rate_hz:g}",
+                      **{k: f"{v:.4g}" if isinstance(v, float) else v for k, v in s.items()},
+                      steady_time_s=f"{time.perf_counter():.6f}",  # when ticks were counted
                       input_age_ms=f"{self._age * 1e3:.2f}", saturated_ticks=self._saturated_ticks,
                       law_updates=self._updates)
         message = self._mode.value + (f": {self._cause}" if self._cause else "")
