@@ -214,3 +214,55 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
         assert "old" in diag(rec, "sim_plant: plant")["command"]
     finally:
         rec.node.destroy_publisher(pub)
+
+
+def _sched(pid: int, tid: int) -> tuple[int, int]:
+    """(policy, rt priority) of one thread, from /proc (fields 41 and 18, after the name)."""
+    with open(f"/proc/{pid}/task/{tid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return int(fields[38]), -1 - int(fields[15])
+
+
+def test_thread_priority_runs_the_loop_under_sched_fifo(rec, nodes):
+    import subprocess
+    import sys
+    allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
+                              "os.sched_param(20))"], capture_output=True).returncode == 0
+    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    ctrl = nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.05", "thread_priority:=20"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+    enable(rec)
+    rec.spin_for(1.0)
+    assert diag(rec)["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0.0
+    main = _sched(ctrl.pid, ctrl.pid)
+    dds = [_sched(ctrl.pid, int(t)) for t in os.listdir(f"/proc/{ctrl.pid}/task")
+           if open(f"/proc/{ctrl.pid}/task/{t}/comm").read().startswith("dds.")]
+    assert stop_node(ctrl) == 0
+    out = ctrl.stdout.read()
+    if allowed:
+        assert main == (os.SCHED_FIFO, 20) and "SCHED_FIFO priority 20" in out, (main, out)
+        assert dds and all(policy == os.SCHED_OTHER for policy, _ in dds), dds  # started before
+    else:
+        assert main[0] == os.SCHED_OTHER and "SCHED_FIFO refused" in out, (main, out)
+
+
+def test_thread_priority_refused_is_a_warning(monkeypatch):
+    from cfontsm_ros.nodes import common
+
+    said = []
+
+    class Node:
+        def get_logger(self):
+            class Log:
+                warning = info = said.append
+            return Log()
+
+    def refuse(*args):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(common.os, "sched_setscheduler", refuse)
+    common.set_thread_priority(Node(), 50)
+    assert "thread_priority 50: SCHED_FIFO refused (Operation not permitted)" in said[0]
+    common.set_thread_priority(Node(), 0)  # 0: not even tried
+    assert len(said) == 1

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import gc
+import os
 import signal
 import sys
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -49,11 +50,33 @@ EXECUTORS = ("single", "events")
 
 
 def declare_executor(node, default: str = "events") -> None:
+    """The loop's own parameters, read by :func:`run`: ``executor`` and ``thread_priority``."""
     node.declare_parameter("executor", default, descriptor(
-        "rclpy executor: single (SingleThreadedExecutor) or events (experimental EventsExecutor)",
+        "rclpy executor: events (EventsExecutor, experimental in Jazzy) or single (SingleThreadedExecutor)",
         read_only=True, constraints=f"one of {list(EXECUTORS)}"))
     if node.get_parameter("executor").value not in EXECUTORS:
         raise ValueError(f"parameter 'executor' = {node.get_parameter('executor').value!r}: one of {list(EXECUTORS)}")
+    d = descriptor("SCHED_FIFO priority of the thread running the callbacks, 0 = normal scheduling",
+                   read_only=True)
+    d.integer_range = [IntegerRange(from_value=0, to_value=99, step=1)]
+    node.declare_parameter("thread_priority", 0, d)
+
+
+def set_thread_priority(node, priority: int) -> None:
+    """Run the calling thread (the executor's) under SCHED_FIFO at ``priority`` (1-99), as
+    ros2_control's controller manager does; threads started before (DDS, the emulator) keep
+    normal scheduling. Not permitted (no CAP_SYS_NICE or rtprio limit): a warning, and the
+    loop runs at normal priority."""
+    if priority <= 0:
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except OSError as exc:
+        node.get_logger().warning(
+            f"thread_priority {priority}: SCHED_FIFO refused ({exc.strerror}); running at normal priority. "
+            "Allow it with an rtprio limit (limits.conf: '@realtime - rtprio 99') or CAP_SYS_NICE")
+        return
+    node.get_logger().info(f"executor thread at SCHED_FIFO priority {priority}")
 
 
 def make_executor(kind: str):
@@ -93,6 +116,7 @@ def run(node_factory, args=None) -> int:
     gc.collect()
     gc.freeze()
     executor = make_executor(nodes[0].get_parameter("executor").value)
+    set_thread_priority(nodes[0], nodes[0].get_parameter("thread_priority").value)
     for node in nodes:
         executor.add_node(node)
     try:
