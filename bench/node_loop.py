@@ -1,6 +1,6 @@
 """Benchmark: the controller node's loop against a bare rclpy steady timer, per executor.
 
-    python bench/node_loop.py [--seconds 15] [--rate 1000]
+    python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0]
 
 For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
 controller (autostart, cfontsm) as separate processes, and beside them a bare node with only a
@@ -9,7 +9,8 @@ steady timer at the same rate and the same executor, all at once on loopback. Af
 figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
 p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
 ratio of the controller's p99 period deviation to the bare timer's. Targets: rate >= 99 % of
-nominal; deviation ratio <= 1.25; compute p99 <= 100 µs.
+nominal; deviation ratio <= 1.25; compute p99 <= 100 µs. ``--priority N`` runs all three
+executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``).
 """
 
 from __future__ import annotations
@@ -29,12 +30,15 @@ import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from cfontsm_ros.nodes.common import STEADY, make_executor
-rate, kind, seconds = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
+rate, kind, seconds, priority = float(sys.argv[1]), sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = Node("bare_timer")
 stamps = []
 node.create_timer(1.0 / rate, lambda: stamps.append(time.perf_counter()), clock=STEADY)
 ex = make_executor(kind)
+if priority:
+    import os
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
 ex.add_node(node)
 end = time.monotonic() + seconds
 while time.monotonic() < end:
@@ -47,11 +51,11 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 '''
 
 
-def measure(kind: str, seconds: float, rate: float) -> dict:
-    extra = [f"executor:={kind}", f"rate_hz:={rate}"]
+def measure(kind: str, seconds: float, rate: float, priority: int) -> dict:
+    extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra)
     ctrl = start_node("controller", extra=extra + ["autostart:=true"])
-    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3)],
+    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority)],
                             env=ros_env(), stdout=subprocess.PIPE, text=True)
     rec = Recorder(record=False)
     try:
@@ -71,14 +75,16 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seconds", type=float, default=15.0)
     p.add_argument("--rate", type=float, default=1000.0)
-    p.add_argument("--executors", default="single,events")
+    p.add_argument("--executors", default="events,single")
+    p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority, 0 = normal scheduling")
     args = p.parse_args()
     ros_env()
     keys = ("rate_hz", "period_p50_ms", "period_p99_ms", "period_max_ms", "period_dev_p99_us")
     for kind in args.executors.split(","):
-        r = measure(kind, args.seconds, args.rate)
+        r = measure(kind, args.seconds, args.rate, args.priority)
         c, s, b = r["controller"], r["sim_plant"], r["bare"]
-        print(f"\nexecutor {kind}: {args.seconds:g} s at {args.rate:g} Hz, controller in mode {c.get('mode')}")
+        print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}: {args.seconds:g} s at "
+              f"{args.rate:g} Hz, controller in mode {c.get('mode')}")
         print(f"  {'':<12} " + " ".join(f"{k:>18}" for k in keys))
         for name, d in (("controller", c), ("sim_plant", s), ("bare timer", b)):
             print(f"  {name:<12} " + " ".join(f"{float(d.get(k, 'nan')):>18.4g}" for k in keys))
