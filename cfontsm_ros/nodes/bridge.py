@@ -23,7 +23,7 @@ from ..bridge import Bridge
 from ..can.cia402_drives import Cia402Drives
 from ..can.mit_drives import MitDrives
 from ..supervisor import LoopStats, Mode
-from .common import STEADY, STREAM_PUB, STREAM_SUB, declare_executor, descriptor, publish_diagnostics, run, status
+from .common import STEADY, STREAM_PUB, STREAM_SUB, declare_loop_parameters, descriptor, publish_diagnostics, run, status
 from .recorder import start_recording
 from .hardware import declare_hardware
 
@@ -35,7 +35,7 @@ def _stamp(msg) -> float:
 class BridgeNode(Node):
     def __init__(self, **kwargs):
         super().__init__("bridge", **kwargs)
-        declare_executor(self)
+        declare_loop_parameters(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)
 

@@ -49,7 +49,7 @@ def publish_diagnostics(node, publisher, statuses) -> None:
 EXECUTORS = ("single", "events")
 
 
-def declare_executor(node, default: str = "events") -> None:
+def declare_loop_parameters(node, default: str = "events") -> None:
     """The loop's own parameters, read by :func:`run`: ``executor`` and ``thread_priority``."""
     node.declare_parameter("executor", default, descriptor(
         "rclpy executor: events (EventsExecutor, experimental in Jazzy) or single (SingleThreadedExecutor)",
@@ -64,8 +64,9 @@ def declare_executor(node, default: str = "events") -> None:
 
 def set_thread_priority(node, priority: int) -> None:
     """Run the calling thread (the executor's) under SCHED_FIFO at ``priority`` (1-99), as
-    ros2_control's controller manager does; threads started before (DDS, the emulator) keep
-    normal scheduling. Not permitted (no CAP_SYS_NICE or rtprio limit): a warning, and the
+    ros2_control's controller manager does. Threads started before (DDS, the drive emulator)
+    keep normal scheduling; those the executor starts later (the EventsExecutor's timer
+    thread) inherit it. Not permitted (no CAP_SYS_NICE or rtprio limit): a warning, and the
     loop runs at normal priority."""
     if priority <= 0:
         return

@@ -28,7 +28,7 @@ from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
 from ..supervisor import JointMap, LoopStats, Mode, check_state
 from ..trajectory import BlendIn, Sinusoids, Spline
-from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
 from .recorder import start_recording
 
 SIGNALS = ("e", "s", "N_hat")
@@ -54,7 +54,7 @@ class ControllerNode(Node):
         self.n = len(self.joints)
         self.rate_hz = p("rate_hz", 1000.0, descriptor("control rate, Hz", 10.0, 5000.0, read_only=True)).value
         p("state_timeout", 0.02, descriptor("oldest usable joint state, s", 0.001, 1.0))
-        declare_executor(self)
+        declare_loop_parameters(self)
         p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))
         p("reference.amplitude", [0.5, 0.4][: self.n], descriptor("built-in reference amplitude, rad"))
         p("reference.frequency_hz", [0.25, 0.4][: self.n], descriptor("built-in reference frequency, Hz"))

@@ -21,14 +21,14 @@ from sensor_msgs.msg import JointState
 
 from ..can.emulator import DriveEmulator, Faults
 from ..plant import reference_arm
-from .common import STEADY, STREAM_PUB, declare_executor, descriptor, publish_diagnostics, run, status
+from .common import STEADY, STREAM_PUB, declare_loop_parameters, descriptor, publish_diagnostics, run, status
 from .hardware import declare_hardware
 
 
 class DriveEmulatorNode(Node):
     def __init__(self, **kwargs):
         super().__init__("drive_emulator", **kwargs)
-        declare_executor(self)
+        declare_loop_parameters(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)
         if n != 2:

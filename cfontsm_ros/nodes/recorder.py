@@ -16,7 +16,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ..record import BagWriter
-from .common import declare_executor, descriptor, run
+from .common import declare_loop_parameters, descriptor, run
 
 TYPES = {  # by name without the leading slash
     "joint_states": JointState, "motor_torque_cmd": JointState, "controller/reference": JointState,
@@ -79,7 +79,7 @@ def type_name(cls) -> str:
 class RecorderNode(Node):
     def __init__(self):
         super().__init__("recorder")
-        declare_executor(self)
+        declare_loop_parameters(self)
         path = self.declare_parameter("path", "", descriptor("bag directory (must not exist)", read_only=True)).value
         topics = list(self.declare_parameter("topics", DEFAULT_TOPICS, descriptor(
             "topics to record", read_only=True, constraints=f"from {sorted(TYPES)}")).value)

@@ -22,7 +22,7 @@ from std_srvs.srv import Trigger
 
 from ..plant import Actuator, Encoder, reference_arm
 from ..supervisor import JointMap, LoopStats
-from .common import STEADY, declare_executor, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
 from .recorder import start_recording
 
 
@@ -31,7 +31,7 @@ class SimPlantNode(Node):
         super().__init__("sim_plant")
         p = self.declare_parameter
         ro = dict(read_only=True)
-        declare_executor(self)
+        declare_loop_parameters(self)
         self.joints = list(p("joints", ["joint1", "joint2"], descriptor("joint names", **ro)).value)
         if len(self.joints) != 2:
             raise ValueError(f"parameter 'joints': the reference arm has 2 joints, got {self.joints}")
