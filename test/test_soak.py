@@ -1,0 +1,34 @@
+"""The soak benchmark's short variant: both stacks for a few seconds through ``bench/soak.py``,
+so the script the hour-long figures come from keeps working. Timing is not asserted (this
+machine is shared); what is: the run completes, every figure is there, ticks were counted,
+the law ran, no node crashed or faulted with a generous 0.5 s allowance, memory was read."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+SOAK = Path(__file__).resolve().parents[1] / "bench" / "soak.py"
+
+
+@pytest.mark.parametrize("stack", ["sim", "can"])
+def test_short_soak_reports_every_figure(stack, tmp_path):
+    out = tmp_path / "soak.json"
+    p = subprocess.run([sys.executable, str(SOAK), "--stack", stack, "--duration", "8", "--window", "3",
+                        "--timeout", "0.5", "--json", str(out)], capture_output=True, text=True, timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+    r = json.loads(out.read_text())
+    assert r["expected_ticks"] > 3000 and r["ticks"] > 0.5 * r["expected_ticks"], r
+    assert abs(r["law_drift"]) < 0.5, r  # the law ran on (about) every period
+    assert r["faults"] == [] and set(r["exit_codes"].values()) == {0}, r
+    assert len(r["rmse_first_mrad"]) == 2 and len(r["rmse_last_mrad"]) == 2, r
+    assert max(r["rmse_last_mrad"]) < 50.0, r
+    for name, mib in r["rss_mib"]["end"].items():
+        assert 20 < mib < 1000, (name, mib)
+    assert all(v > 0 for v in r["compute_first_us"] + r["compute_last_us"]), r
