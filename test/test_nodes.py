@@ -202,6 +202,7 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
         return rec.applied
 
     try:
+        clear(rec)  # joint states of an earlier test's plant must not count as this one's
         wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
         # a node of an earlier test still shutting down must not command this plant
         wait_for(rec, lambda: rec.node.count_publishers("motor_torque_cmd") == 1, 15, "only this test commanding")
