@@ -29,16 +29,14 @@ import numpy as np
 import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from cfontsm_ros.nodes.common import STEADY, make_executor
+from cfontsm_ros.nodes.common import STEADY, make_executor, set_thread_priority
 rate, kind, seconds, priority = float(sys.argv[1]), sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = Node("bare_timer")
 stamps = []
 node.create_timer(1.0 / rate, lambda: stamps.append(time.perf_counter()), clock=STEADY)
 ex = make_executor(kind)
-if priority:
-    import os
-    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+set_thread_priority(node, priority)
 ex.add_node(node)
 end = time.monotonic() + seconds
 while time.monotonic() < end:

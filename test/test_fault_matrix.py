@@ -151,6 +151,7 @@ def test_burst_of_parameter_sets_while_running(rec, nodes):
 @pytest.mark.parametrize("body,name", [
     ("controller:\n  ros__parameters:\n    state_timeout: soon\n", "state_timeout"),      # wrong type
     ("controller:\n  ros__parameters:\n    cfontsm:\n      k1: [-5.0, 1.0]\n", "cfontsm.k1"),  # out of range
+    ("controller:\n  ros__parameters:\n    thread_priority: 100\n", "thread_priority"),  # out of range
 ])
 def test_bad_parameter_file_exits_and_sends_nothing(rec, tmp_path, body, name):
     f = tmp_path / "bad.yaml"
