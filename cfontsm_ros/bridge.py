@@ -132,7 +132,9 @@ class Bridge:
         for i, f in enumerate(d.faults):
             if f:
                 return f
-        if self._gap > self.feedback_timeout:  # the bridge itself stalled: nobody watched
+        # the bridge itself stalled while the drives could make torque: nobody watched them
+        # (disabled, a stall is harmless; at start-up this machine has stalled 335 ms)
+        if self.mode is Mode.RUNNING and self._gap > self.feedback_timeout:
             return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: drives unwatched for "
                     f"over the feedback timeout ({self.feedback_timeout * 1e3:.0f} ms)")
         j = self.jmap.joints

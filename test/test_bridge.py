@@ -253,6 +253,15 @@ def test_cia402_start_up_fails_clearly_without_drives():
         bus.shutdown()
 
 
+def test_a_late_cycle_while_disabled_is_no_fault(rig):
+    r = rig("mit")
+    r.run(0.05)
+    time.sleep(0.12)                                 # stalls with the drives disabled
+    r.run(0.05)
+    assert r.bridge.mode is Mode.DISABLED and not r.bridge.last_torque.any(), r.bridge.cause
+    r.enable()
+
+
 def test_a_late_bridge_cycle_is_named_as_such(rig):
     r = rig("mit")
     r.enable()
