@@ -3,7 +3,7 @@ The tracking error is the controller's own (``~/state`` row e = q_d - q measured
 in the first and last window: recording every message of an hour would load the machine it
 measures.
 
-    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--json F]
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--json F]
     python bench/soak.py --stack can ...
 
 ``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
@@ -12,7 +12,8 @@ prints: controller ticks counted against elapsed time x rate (drift; and the law
 which a late tick catches up, up to 5 periods), resident memory of each
 node process after the first window and at the end, compute time per tick (the diagnostics'
 p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen
-(each is counted and the node enabled again, so the run goes on).
+(each is counted and the node enabled again, so the run goes on), each with the CPU time the
+hypervisor stole in that second (``steal`` in /proc/stat: the VM was not running at all).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
 """
 
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -37,15 +39,23 @@ def rss_mib(pid: int) -> float:
     return float("nan")
 
 
-def start(stack: str, protocol: str, timeout: float) -> dict:
+def steal_ms() -> list[float]:
+    """Time each CPU has been ready but not run by the hypervisor (``steal`` in /proc/stat), ms."""
+    tick_ms = 1000.0 / os.sysconf("SC_CLK_TCK")
+    with open("/proc/stat") as f:
+        return [int(line.split()[8]) * tick_ms for line in f if line.startswith("cpu") and line[3].isdigit()]
+
+
+def start(stack: str, protocol: str, timeout: float, priority: int) -> dict:
     cfg = config_dir()
     procs = {}
+    prio = [f"thread_priority:={priority}"]
     if stack == "sim":
-        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"])
+        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], prio)
     else:
-        procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], [
+        procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], prio + [
             "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}"])
-    procs["controller"] = start_node("controller", [cfg / "controller.yaml"], [f"state_timeout:={timeout}"])
+    procs["controller"] = start_node("controller", [cfg / "controller.yaml"], prio + [f"state_timeout:={timeout}"])
     return procs
 
 
@@ -56,13 +66,14 @@ def main():
     p.add_argument("--duration", type=float, default=3600.0, help="s after enable")
     p.add_argument("--window", type=float, default=60.0, help="s: the first and last window compared")
     p.add_argument("--timeout", type=float, default=0.05, help="state/feedback/command timeouts, s")
+    p.add_argument("--priority", type=int, default=0, help="the nodes' thread_priority (SCHED_FIFO), 0 = normal")
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args()
     ros_env()
-    procs = start(args.stack, args.protocol, args.timeout)
+    procs = start(args.stack, args.protocol, args.timeout, args.priority)
     rec = Recorder(record=False)
     rate = 1000.0
-    out = {"stack": args.stack, "duration_s": args.duration}
+    out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority}
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
     errors, sub = {}, None   # window index -> raw ~/state messages (rows e, s, N_hat x joints)
@@ -83,18 +94,22 @@ def main():
     try:
         enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60)
         t0 = time.monotonic()
-        diag, faults, rss = [], [], {}
+        diag, faults, rss, steal = [], [], {}, []
         watch("first")
         last_print = t0
+        stolen = steal_ms()
         while (now := time.monotonic()) - t0 < args.duration:
             rec.spin_for(1.0)
             t = now - t0
+            stolen, before = steal_ms(), stolen
+            steal.append(max(a - b for a, b in zip(stolen, before)))  # the worst CPU's, this second
             for name in ("controller: loop", "bridge: bus", "sim_plant: plant"):
                 d = rec.diagnostics.pop(name, None)
                 if d is None:
                     continue
                 if d.get("mode") == "fault":  # counted, then enabled again so the run goes on
-                    faults.append((round(t, 1), d.get("cause"), name))
+                    # with the steal of this second and the one before: a stall of the VM
+                    faults.append((round(t, 1), d.get("cause"), name, max(steal[-2:])))
                     node = name.split(":")[0]
                     if node in ("controller", "bridge"):
                         if node == "bridge":
@@ -135,6 +150,8 @@ def main():
         compute_first_us=[float(first[:, 2].mean()), float(first[:, 3].mean())],
         compute_last_us=[float(last[:, 2].mean()), float(last[:, 3].mean())],
         rmse_first_mrad=rmse("first"), rmse_last_mrad=rmse("last"),
+        steal_total_ms=float(sum(steal)), steal_max_ms_per_s=float(max(steal)),
+        seconds_with_steal_over_50ms=int(sum(x > 50 for x in steal)),
         faults=faults, exit_codes=codes)
     print(f"soak, {args.stack} stack, {elapsed:.0f} s of controller diagnostics")
     print(f"  ticks {out['ticks']} of {out['expected_ticks']} expected: drift {out['drift']:.3%} (target <= 0.5 %);"
@@ -145,7 +162,10 @@ def main():
     print(f"  compute per tick p50 / p99: first window {out['compute_first_us'][0]:.0f} / {out['compute_first_us'][1]:.0f} µs,"
           f" last {out['compute_last_us'][0]:.0f} / {out['compute_last_us'][1]:.0f} µs")
     print(f"  RMSE first window {out['rmse_first_mrad']} mrad, last {out['rmse_last_mrad']} mrad")
-    print(f"  faults: {faults or 'none'}; exit codes {codes}")
+    print(f"  CPU time stolen by the hypervisor: {out['steal_total_ms']:.0f} ms in all, at most"
+          f" {out['steal_max_ms_per_s']:.0f} ms in one second, over 50 ms in {out['seconds_with_steal_over_50ms']} s")
+    print(f"  faults (t s, cause, node, steal ms in that second or the one before): {faults or 'none'};"
+          f" exit codes {codes}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=2)
