@@ -1,0 +1,85 @@
+"""Benchmark: where the controller node's compute per tick goes, part by part, hot and cold.
+
+    python bench/tick_cost.py [--ticks 3000] [--controller cfontsm]
+
+Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
+JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
+checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, and the whole
+``_tick()`` (which also publishes). Twice: hot (ticks back to back) and cold (sleeping one
+period before each tick, as the timer does, so other processes run in between). Prints
+p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target is compute
+p99 <= 100 µs (tick start to command ready: every part but the publishing).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from cfontsm_ros.demo import ros_env
+
+PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick")
+
+
+def run(node, msg, ticks: int, sleep: float) -> dict:
+    pc = time.perf_counter
+    out = np.empty((ticks, len(PARTS)))
+    for k in range(ticks):
+        if sleep:
+            time.sleep(sleep)
+        msg.header.stamp = node.get_clock().now().to_msg()
+        node._latest = msg
+        a = pc()
+        now_ns = node.get_clock().now().nanoseconds
+        b = pc()
+        stamp, q, dq, applied = node._measure(now_ns * 1e-9)
+        c = pc()
+        q_d, dq_d, ddq_d = node._reference.sample(a - node._t_enable)
+        d = pc()
+        node._ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+        e = pc()
+        np.concatenate([node._ctrl.signals.get(s, node._zero) for s in ("e", "s", "N_hat")]).tolist()
+        f = pc()
+        msg.header.stamp = node.get_clock().now().to_msg()
+        g = pc()
+        node._tick()
+        out[k] = (b - a, c - b, d - c, e - d, f - e, pc() - g)
+    us = out[ticks // 10:] * 1e6
+    return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(PARTS)}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--ticks", type=int, default=3000)
+    p.add_argument("--controller", default="cfontsm")
+    args = p.parse_args()
+    ros_env()
+    import rclpy
+    from sensor_msgs.msg import JointState
+
+    from cfontsm_ros.nodes.controller import ControllerNode
+
+    rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}"])
+    node = ControllerNode()
+    msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])
+    msg.header.stamp = node.get_clock().now().to_msg()
+    node._latest = msg
+    ok, why = node._enable()
+    if not ok:
+        raise SystemExit(why)
+    node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in: steady state
+    hot = run(node, msg, args.ticks, 0.0)
+    cold = run(node, msg, args.ticks, 1.0 / node.rate_hz)
+    print(f"controller {args.controller}, {args.ticks} ticks each; µs")
+    print(f"  {'part':<11} {'hot p50':>8} {'p90':>7} {'p99':>7}   {'cold p50':>8} {'p90':>7} {'p99':>7}   cold/hot p50")
+    for part in PARTS:
+        h, c = hot[part], cold[part]
+        print(f"  {part:<11} {h[0]:8.1f} {h[1]:7.1f} {h[2]:7.1f}   {c[0]:8.1f} {c[1]:7.1f} {c[2]:7.1f}   {c[0] / h[0]:6.2f}x")
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
