@@ -3,7 +3,7 @@ The tracking error is the controller's own (``~/state`` row e = q_d - q measured
 in the first and last window: recording every message of an hour would load the machine it
 measures.
 
-    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--json F]
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--json F]
     python bench/soak.py --stack can ...
 
 ``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
@@ -46,10 +46,10 @@ def steal_ms() -> list[float]:
         return [int(line.split()[8]) * tick_ms for line in f if line.startswith("cpu") and line[3].isdigit()]
 
 
-def start(stack: str, protocol: str, timeout: float, priority: int) -> dict:
+def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int) -> dict:
     cfg = config_dir()
     procs = {}
-    prio = [f"thread_priority:={priority}"]
+    prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
     if stack == "sim":
         procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], prio)
     else:
@@ -67,13 +67,15 @@ def main():
     p.add_argument("--window", type=float, default=60.0, help="s: the first and last window compared")
     p.add_argument("--timeout", type=float, default=0.05, help="state/feedback/command timeouts, s")
     p.add_argument("--priority", type=int, default=0, help="the nodes' thread_priority (SCHED_FIFO), 0 = normal")
+    p.add_argument("--middleware-priority", type=int, default=0, help="the nodes' middleware_priority")
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args()
     ros_env()
-    procs = start(args.stack, args.protocol, args.timeout, args.priority)
+    procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority)
     rec = Recorder(record=False)
     rate = 1000.0
-    out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority}
+    out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority,
+           "middleware_priority": args.middleware_priority}
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
     errors, sub = {}, None   # window index -> raw ~/state messages (rows e, s, N_hat x joints)

@@ -224,13 +224,14 @@ def _sched(pid: int, tid: int) -> tuple[int, int]:
     return int(fields[38]), -1 - int(fields[15])
 
 
-def test_thread_priority_runs_the_loop_under_sched_fifo(rec, nodes):
+def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
     import subprocess
     import sys
     allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
                               "os.sched_param(20))"], capture_output=True).returncode == 0
     nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    ctrl = nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.05", "thread_priority:=20"])
+    ctrl = nodes("controller", [CFG / "controller.yaml"],
+                 ["state_timeout:=0.05", "thread_priority:=20", "middleware_priority:=10"])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     enable(rec)
@@ -243,9 +244,10 @@ def test_thread_priority_runs_the_loop_under_sched_fifo(rec, nodes):
     out = ctrl.stdout.read()
     if allowed:
         assert main == (os.SCHED_FIFO, 20) and "SCHED_FIFO priority 20" in out, (main, out)
-        assert dds and all(policy == os.SCHED_OTHER for policy, _ in dds), dds  # started before
+        assert dds and all(d == (os.SCHED_FIFO, 10) for d in dds), dds
     else:
         assert main[0] == os.SCHED_OTHER and "SCHED_FIFO refused" in out, (main, out)
+        assert "middleware_priority 10: SCHED_FIFO refused" in out, out
 
 
 def test_thread_priority_refused_is_a_warning(monkeypatch):

@@ -6,6 +6,7 @@ import gc
 import os
 import signal
 import sys
+import threading
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -50,34 +51,46 @@ EXECUTORS = ("single", "events")
 
 
 def declare_loop_parameters(node, default: str = "events") -> None:
-    """The loop's own parameters, read by :func:`run`: ``executor`` and ``thread_priority``."""
+    """The loop's own parameters, read by :func:`run`: ``executor``, ``thread_priority`` and
+    ``middleware_priority``."""
     node.declare_parameter("executor", default, descriptor(
         "rclpy executor: events (EventsExecutor, experimental in Jazzy) or single (SingleThreadedExecutor)",
         read_only=True, constraints=f"one of {list(EXECUTORS)}"))
     if node.get_parameter("executor").value not in EXECUTORS:
         raise ValueError(f"parameter 'executor' = {node.get_parameter('executor').value!r}: one of {list(EXECUTORS)}")
-    d = descriptor("SCHED_FIFO priority of the thread running the callbacks, 0 = normal scheduling",
-                   read_only=True)
-    d.integer_range = [IntegerRange(from_value=0, to_value=99, step=1)]
-    node.declare_parameter("thread_priority", 0, d)
+    for name, doc in (("thread_priority", "the thread running the callbacks"),
+                      ("middleware_priority", "the process's other threads (the DDS threads that receive)")):
+        d = descriptor(f"SCHED_FIFO priority of {doc}, 0 = normal scheduling", read_only=True)
+        d.integer_range = [IntegerRange(from_value=0, to_value=99, step=1)]
+        node.declare_parameter(name, 0, d)
 
 
-def set_thread_priority(node, priority: int) -> None:
-    """Run the calling thread (the executor's) under SCHED_FIFO at ``priority`` (1-99), as
-    ros2_control's controller manager does. Threads started before (DDS, the drive emulator)
-    keep normal scheduling; those the executor starts later (the EventsExecutor's timer
-    thread) inherit it. Not permitted (no CAP_SYS_NICE or rtprio limit): a warning, and the
-    loop runs at normal priority."""
+def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor thread",
+                        name: str = "thread_priority") -> None:
+    """Run ``threads`` (thread ids, 0 = the calling one: the executor's) under SCHED_FIFO at
+    ``priority`` (1-99), as ros2_control's controller manager does for its loop. Threads the
+    executor starts later (the EventsExecutor's timer thread) inherit it. Not permitted (no
+    CAP_SYS_NICE or rtprio limit): a warning, and normal priority."""
     if priority <= 0:
         return
     try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        for tid in threads:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
     except OSError as exc:
         node.get_logger().warning(
-            f"thread_priority {priority}: SCHED_FIFO refused ({exc.strerror}); running at normal priority. "
+            f"{name} {priority}: SCHED_FIFO refused ({exc.strerror}); running at normal priority. "
             "Allow it with an rtprio limit (limits.conf: '@realtime - rtprio 99') or CAP_SYS_NICE")
         return
-    node.get_logger().info(f"executor thread at SCHED_FIFO priority {priority}")
+    node.get_logger().info(f"{what} at SCHED_FIFO priority {priority}")
+
+
+def set_middleware_priority(node, priority: int) -> None:
+    """SCHED_FIFO at ``priority`` for every thread of the process but the calling one: the DDS
+    threads that receive and send (and the drive emulator's), so a message's way to and from
+    the executor does not wait on the normal scheduler either."""
+    me = threading.get_native_id()
+    others = [int(t) for t in os.listdir("/proc/self/task") if int(t) != me]
+    set_thread_priority(node, priority, others, f"{len(others)} middleware threads", "middleware_priority")
 
 
 def make_executor(kind: str):
@@ -117,6 +130,7 @@ def run(node_factory, args=None) -> int:
     gc.collect()
     gc.freeze()
     executor = make_executor(nodes[0].get_parameter("executor").value)
+    set_middleware_priority(nodes[0], nodes[0].get_parameter("middleware_priority").value)
     set_thread_priority(nodes[0], nodes[0].get_parameter("thread_priority").value)
     for node in nodes:
         executor.add_node(node)
