@@ -59,7 +59,7 @@ def declare_loop_parameters(node, default: str = "events") -> None:
     if node.get_parameter("executor").value not in EXECUTORS:
         raise ValueError(f"parameter 'executor' = {node.get_parameter('executor').value!r}: one of {list(EXECUTORS)}")
     for name, doc in (("thread_priority", "the thread running the callbacks"),
-                      ("middleware_priority", "the process's other threads (the DDS threads that receive)")):
+                      ("middleware_priority", "the process's other threads (DDS: receiving, sending)")):
         d = descriptor(f"SCHED_FIFO priority of {doc}, 0 = normal scheduling", read_only=True)
         d.integer_range = [IntegerRange(from_value=0, to_value=99, step=1)]
         node.declare_parameter(name, 0, d)
@@ -75,7 +75,10 @@ def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor
         return
     try:
         for tid in threads:
-            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+            try:
+                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+            except ProcessLookupError:
+                pass  # the thread ended meanwhile
     except OSError as exc:
         node.get_logger().warning(
             f"{name} {priority}: SCHED_FIFO refused ({exc.strerror}); running at normal priority. "
