@@ -17,8 +17,11 @@ import argparse
 import time
 
 import numpy as np
+import rclpy
+from sensor_msgs.msg import JointState
 
 from cfontsm_ros.demo import ros_env
+from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 
 PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick")
 
@@ -40,7 +43,7 @@ def run(node, msg, ticks: int, sleep: float) -> dict:
         d = pc()
         node._ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
-        np.concatenate([node._ctrl.signals.get(s, node._zero) for s in ("e", "s", "N_hat")]).tolist()
+        np.concatenate([node._ctrl.signals.get(s, node._zero) for s in SIGNALS]).tolist()
         f = pc()
         msg.header.stamp = node.get_clock().now().to_msg()
         g = pc()
@@ -56,11 +59,6 @@ def main():
     p.add_argument("--controller", default="cfontsm")
     args = p.parse_args()
     ros_env()
-    import rclpy
-    from sensor_msgs.msg import JointState
-
-    from cfontsm_ros.nodes.controller import ControllerNode
-
     rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}"])
     node = ControllerNode()
     msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])

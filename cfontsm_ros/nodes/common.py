@@ -68,9 +68,9 @@ def declare_loop_parameters(node, default: str = "events") -> None:
 def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor thread",
                         name: str = "thread_priority") -> None:
     """Run ``threads`` (thread ids, 0 = the calling one: the executor's) under SCHED_FIFO at
-    ``priority`` (1-99), as ros2_control's controller manager does for its loop. Threads the
-    executor starts later (the EventsExecutor's timer thread) inherit it. Not permitted (no
-    CAP_SYS_NICE or rtprio limit): a warning, and normal priority."""
+    ``priority`` (1-99), as ros2_control's controller manager does for its loop; threads they
+    start later inherit it. Not permitted (no CAP_SYS_NICE or rtprio limit): a warning, and
+    normal priority."""
     if priority <= 0:
         return
     try:
