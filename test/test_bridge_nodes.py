@@ -92,6 +92,10 @@ def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, pr
     rec.plant.clear()
     d = bus_diag(rec, tau=[1.5, -0.8])                   # joint side, N m
     assert d["mode"] == "running" and d["command"] == "fresh", (d["cause"], d["command"])
+    end = time.monotonic() + 2.0                         # the diagnostics can come first
+    while len(rec.plant) < 3 and time.monotonic() < end:
+        send_torque(rec, [1.5, -0.8])
+        rec.spin_for(0.005)
     effort = np.array(rec.plant[-1].effort)             # what the emulated drives apply, joint side
     step = 0.05                                         # MIT 12-bit torque step times the ratio
     assert np.allclose(effort, [1.5, -0.8], atol=step), effort
