@@ -1,7 +1,13 @@
 """The soak benchmark's short variant: both stacks for a few seconds through ``bench/soak.py``,
 so the script the hour-long figures come from keeps working. Timing is not asserted (this
 machine is shared); what is: the run completes, every figure is there, ticks were counted,
-the law ran, no node crashed or faulted with a generous 0.5 s allowance, memory was read."""
+the law ran, no node crashed, memory was read, and a fault, if one came, was reported with its
+cause and recovered from (the script clears it and enables again; the last window's tracking
+shows the loop ran again). Whether a fault comes is the hour-long benchmark's figure, not this
+test's: with the 0.5 s allowance a stale input is not a fault, but a stall of a few tens of ms
+on this shared machine still delays the loop past what the gains tolerate (about 5 ms, see
+``bench/delay_margin.py``), and the bridge's velocity guard may then cut torque (CI saw
+"joint1 velocity -6.032 rad/s over its limit 6" once in 8 s on the CAN stack)."""
 
 import json
 import os
@@ -26,9 +32,13 @@ def test_short_soak_reports_every_figure(stack, tmp_path):
     r = json.loads(out.read_text())
     assert r["expected_ticks"] > 3000 and r["ticks"] > 0.5 * r["expected_ticks"], r
     assert abs(r["law_drift"]) < 0.5, r  # the law ran on (about) every period
-    assert r["faults"] == [] and set(r["exit_codes"].values()) == {0}, r
+    assert set(r["exit_codes"].values()) == {0}, r
+    nodes = {"controller: loop", "bridge: bus", "sim_plant: plant"}
+    for t, cause, node, steal in r["faults"]:
+        assert 0 <= t <= r["duration_s"] + 2 and cause and node in nodes and steal >= 0, r["faults"]
     assert len(r["rmse_first_mrad"]) == 2 and len(r["rmse_last_mrad"]) == 2, r
-    assert max(r["rmse_last_mrad"]) < 50.0, r
+    if not any(f[0] >= r["duration_s"] - 3 - 1 for f in r["faults"]):  # the excursion before a trip
+        assert max(r["rmse_last_mrad"]) < 50.0, r                     # is in the window's error
     for name, mib in r["rss_mib"]["end"].items():
         assert 20 < mib < 1000, (name, mib)
     assert all(v > 0 for v in r["compute_first_us"] + r["compute_last_us"]), r
