@@ -1,6 +1,6 @@
 """Benchmark: the controller node's loop against a bare rclpy steady timer, per executor.
 
-    python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0]
+    python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0] [--pin]
 
 For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
 controller (autostart, cfontsm) as separate processes, and beside them a bare node with only a
@@ -10,13 +10,16 @@ figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|
 p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
 ratio of the controller's p99 period deviation to the bare timer's. Targets: rate >= 99 % of
 nominal; deviation ratio <= 1.25; compute p99 <= 100 µs. ``--priority N`` runs all three
-executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``).
+executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``). ``--pin`` gives the
+controller and the bare timer the last CPU (``cpu_affinity``, every thread) and sim_plant and
+this script the others, as a real-time PC would give the loop a core of its own.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
@@ -29,13 +32,15 @@ import numpy as np
 import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from cfontsm_ros.nodes.common import STEADY, make_executor, set_thread_priority
+from cfontsm_ros.nodes.common import STEADY, make_executor, set_cpu_affinity, set_thread_priority
 rate, kind, seconds, priority = float(sys.argv[1]), sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
+cpus = json.loads(sys.argv[5])
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = Node("bare_timer")
 stamps = []
 node.create_timer(1.0 / rate, lambda: stamps.append(time.perf_counter()), clock=STEADY)
 ex = make_executor(kind)
+set_cpu_affinity(node, cpus)
 set_thread_priority(node, priority)
 ex.add_node(node)
 end = time.monotonic() + seconds
@@ -49,12 +54,15 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 '''
 
 
-def measure(kind: str, seconds: float, rate: float, priority: int) -> dict:
+def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False) -> dict:
+    every = list(range(os.cpu_count()))
+    loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
+    os.sched_setaffinity(0, rest)  # this script (the recorder)
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
-    plant = start_node("sim_plant", extra=extra)
-    ctrl = start_node("controller", extra=extra + ["autostart:=true"])
-    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority)],
-                            env=ros_env(), stdout=subprocess.PIPE, text=True)
+    plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
+    ctrl = start_node("controller", extra=extra + ["autostart:=true", f"cpu_affinity:={loop}"])
+    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
+                             json.dumps(loop)], env=ros_env(), stdout=subprocess.PIPE, text=True)
     rec = Recorder(record=False)
     try:
         rec.spin_for(seconds + 3, until=None)
@@ -75,13 +83,14 @@ def main():
     p.add_argument("--rate", type=float, default=1000.0)
     p.add_argument("--executors", default="events,single")
     p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority, 0 = normal scheduling")
+    p.add_argument("--pin", action="store_true", help="controller and bare timer on the last CPU, the rest elsewhere")
     args = p.parse_args()
     ros_env()
     keys = ("rate_hz", "period_p50_ms", "period_p99_ms", "period_max_ms", "period_dev_p99_us")
     for kind in args.executors.split(","):
-        r = measure(kind, args.seconds, args.rate, args.priority)
+        r = measure(kind, args.seconds, args.rate, args.priority, args.pin)
         c, s, b = r["controller"], r["sim_plant"], r["bare"]
-        print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}: {args.seconds:g} s at "
+        print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}{', pinned' * args.pin}: {args.seconds:g} s at "
               f"{args.rate:g} Hz, controller in mode {c.get('mode')}")
         print(f"  {'':<12} " + " ".join(f"{k:>18}" for k in keys))
         for name, d in (("controller", c), ("sim_plant", s), ("bare timer", b)):

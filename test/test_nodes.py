@@ -250,6 +250,20 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
         assert "middleware_priority 10: SCHED_FIFO refused" in out, out
 
 
+def test_cpu_affinity_pins_every_thread_and_a_bad_one_refuses_to_start(rec, nodes):
+    cpu = max(os.sched_getaffinity(0))
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"], [f"cpu_affinity:=[{cpu}]"])
+    clear(rec)
+    wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
+    tasks = os.listdir(f"/proc/{plant.pid}/task")
+    pinned = {t: os.sched_getaffinity(int(t)) for t in tasks}
+    assert len(tasks) > 3 and all(c == {cpu} for c in pinned.values()), pinned  # DDS threads too
+    assert stop_node(plant) == 0 and f"all threads on CPUs [{cpu}]" in plant.stdout.read()
+    bad = start_node("sim_plant", [CFG / "sim_plant.yaml"], ["cpu_affinity:=[4096]"])
+    out, _ = bad.communicate(timeout=60)
+    assert bad.returncode == 1 and "cpu_affinity" in out and "[4096]" in out, out
+
+
 def test_thread_priority_refused_is_a_warning(monkeypatch):
     from cfontsm_ros.nodes import common
 

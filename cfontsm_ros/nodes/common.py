@@ -51,8 +51,8 @@ EXECUTORS = ("single", "events")
 
 
 def declare_loop_parameters(node, default: str = "events") -> None:
-    """The loop's own parameters, read by :func:`run`: ``executor``, ``thread_priority`` and
-    ``middleware_priority``."""
+    """The loop's own parameters, read by :func:`run`: ``executor``, ``thread_priority``,
+    ``middleware_priority`` and ``cpu_affinity``."""
     node.declare_parameter("executor", default, descriptor(
         "rclpy executor: events (EventsExecutor, experimental in Jazzy) or single (SingleThreadedExecutor)",
         read_only=True, constraints=f"one of {list(EXECUTORS)}"))
@@ -63,6 +63,11 @@ def declare_loop_parameters(node, default: str = "events") -> None:
         d = descriptor(f"SCHED_FIFO priority of {doc}, 0 = normal scheduling", read_only=True)
         d.integer_range = [IntegerRange(from_value=0, to_value=99, step=1)]
         node.declare_parameter(name, 0, d)
+    every = list(range(os.cpu_count()))
+    cpus = node.declare_parameter("cpu_affinity", every, descriptor(
+        "CPUs every thread of the process runs on (default: all, as started)", read_only=True)).value
+    if not cpus or not set(cpus) <= set(every):
+        raise ValueError(f"parameter 'cpu_affinity' = {list(cpus)}: a non-empty subset of the CPUs {every}")
 
 
 def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor thread",
@@ -94,6 +99,26 @@ def set_middleware_priority(node, priority: int) -> None:
     me = threading.get_native_id()
     others = [int(t) for t in os.listdir("/proc/self/task") if int(t) != me]
     set_thread_priority(node, priority, others, f"{len(others)} middleware threads", "middleware_priority")
+
+
+def set_cpu_affinity(node, cpus) -> None:
+    """Keep every thread of the process (executor, DDS) on ``cpus``; threads started later
+    inherit it. A core of its own, with nothing else pinned there, keeps the loop's wake-ups
+    prompt (ros2_control's controller manager has the same ``cpu_affinity``)."""
+    cpus = set(cpus)
+    if cpus == set(range(os.cpu_count())):
+        return  # the default: as started (a taskset around the node stays in force)
+    try:
+        for tid in os.listdir("/proc/self/task"):
+            try:
+                os.sched_setaffinity(int(tid), cpus)
+            except ProcessLookupError:
+                pass  # the thread ended meanwhile
+    except OSError as exc:  # EINVAL: none of them in this cgroup's cpuset
+        node.get_logger().warning(f"cpu_affinity {sorted(cpus)} refused ({exc.strerror}); threads stay "
+                                  f"on CPUs {sorted(os.sched_getaffinity(0))}")
+        return
+    node.get_logger().info(f"all threads on CPUs {sorted(cpus)}")
 
 
 def make_executor(kind: str):
@@ -133,6 +158,7 @@ def run(node_factory, args=None) -> int:
     gc.collect()
     gc.freeze()
     executor = make_executor(nodes[0].get_parameter("executor").value)
+    set_cpu_affinity(nodes[0], nodes[0].get_parameter("cpu_affinity").value)
     set_middleware_priority(nodes[0], nodes[0].get_parameter("middleware_priority").value)
     set_thread_priority(nodes[0], nodes[0].get_parameter("thread_priority").value)
     for node in nodes:
