@@ -127,12 +127,12 @@ def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     finally:
         rec.node.destroy_publisher(intruder)
     rec.spin_for(1.0)                                   # the graph forgets the second publisher
-    for _ in range(3):  # a websocket stall can fault it again on feedback: not this row's subject
-        ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
-        assert ok, msg
+    for _ in range(3):  # a websocket stall can fault it again on feedback or heartbeat (seen
+        ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())  # once: 301 ms
+        assert ok, msg                                   # without one): not this row's subject
         assert rec.enable(True, node="bridge")[0]
         d = bus_diag(rec, tau=[0.5, 0.0])
-        if d["mode"] == "running" or "no feedback" not in d["cause"]:
+        if d["mode"] == "running" or not any(k in d["cause"] for k in ("no feedback", "no heartbeat")):
             break
     assert d["mode"] == "running" and d["command"] == "fresh", (d["cause"], d["command"])
 
