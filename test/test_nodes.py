@@ -264,22 +264,44 @@ def test_cpu_affinity_pins_every_thread_and_a_bad_one_refuses_to_start(rec, node
     assert bad.returncode == 1 and "cpu_affinity" in out and "[4096]" in out, out
 
 
+class _LoggingNode:
+    def __init__(self):
+        self.said = []
+
+    def get_logger(self):
+        class Log:
+            warning = info = self.said.append
+        return Log()
+
+
 def test_thread_priority_refused_is_a_warning(monkeypatch):
     from cfontsm_ros.nodes import common
-
-    said = []
-
-    class Node:
-        def get_logger(self):
-            class Log:
-                warning = info = said.append
-            return Log()
 
     def refuse(*args):
         raise PermissionError(1, "Operation not permitted")
 
     monkeypatch.setattr(common.os, "sched_setscheduler", refuse)
-    common.set_thread_priority(Node(), 50)
-    assert "thread_priority 50: SCHED_FIFO refused (Operation not permitted)" in said[0]
-    common.set_thread_priority(Node(), 0)  # 0: not even tried
-    assert len(said) == 1
+    node = _LoggingNode()
+    common.set_thread_priority(node, 50)
+    assert "thread_priority 50: SCHED_FIFO refused (Operation not permitted)" in node.said[0]
+    common.set_thread_priority(node, 0)  # 0: not even tried
+    assert len(node.said) == 1
+
+
+def test_cpu_affinity_refused_is_a_warning_and_the_default_is_not_tried(monkeypatch):
+    from cfontsm_ros.nodes import common
+
+    if os.cpu_count() < 2:
+        pytest.skip("on one CPU, [0] is the default")
+    tried = []
+
+    def refuse(tid, cpus):
+        tried.append(cpus)
+        raise OSError(22, "Invalid argument")
+
+    monkeypatch.setattr(common.os, "sched_setaffinity", refuse)
+    node = _LoggingNode()
+    common.set_cpu_affinity(node, range(os.cpu_count()))  # the default: left as started
+    assert tried == [] and node.said == []
+    common.set_cpu_affinity(node, [0])
+    assert tried == [{0}] and "cpu_affinity [0] refused (Invalid argument)" in node.said[0], node.said
