@@ -251,6 +251,8 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
 
 
 def test_cpu_affinity_pins_every_thread_and_a_bad_one_refuses_to_start(rec, nodes):
+    if os.cpu_count() < 2:
+        pytest.skip("on one CPU, pinning is the default")
     cpu = max(os.sched_getaffinity(0))
     plant = nodes("sim_plant", [CFG / "sim_plant.yaml"], [f"cpu_affinity:=[{cpu}]"])
     clear(rec)
