@@ -3,6 +3,7 @@ rosbags, from the demo, from a node's ``record`` parameter, and after a SIGKILL.
 
 import os
 import signal
+import sys
 import time
 
 import numpy as np
@@ -90,3 +91,34 @@ def test_node_record_parameter_and_sigkill(tmp_path):
         assert counts["/joint_states"] > 1500, counts
     finally:
         assert stop_node(plant) == 0
+
+
+def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
+    """The node recording through ``record`` is SIGKILLed: its recorder is told (parent_pid,
+    PR_SET_PDEATHSIG), closes the bag and exits; a recorder whose parent is already gone does
+    not start."""
+    import subprocess
+
+    from cfontsm_ros.config import config_dir
+    from cfontsm_ros.demo import ros_env, start_node
+    ros_env()
+    bag = tmp_path / "plant_bag"
+    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={bag}"])
+    try:
+        deadline = time.monotonic() + 30
+        while not (bag / "metadata.yaml").exists():
+            assert time.monotonic() < deadline and plant.poll() is None, plant.stdout.read()
+            time.sleep(0.2)
+        pid = int(subprocess.run(["pgrep", "-f", f"path:={bag}"], capture_output=True, text=True).stdout.split()[0])
+    finally:
+        plant.kill()
+        plant.wait()
+    deadline = time.monotonic() + 15
+    while os.path.exists(f"/proc/{pid}") and open(f"/proc/{pid}/stat").read().split()[2] != "Z":
+        assert time.monotonic() < deadline, "the recorder outlived its node"
+        time.sleep(0.1)
+    with Reader(bag) as r:
+        assert {c.topic: c.msgcount for c in r.connections}["/joint_states"] > 500
+    gone = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-p", f"path:={tmp_path / 'b2'}",
+                           "-p", "parent_pid:=999999999"], env=ros_env(), capture_output=True, text=True, timeout=60)
+    assert gone.returncode == 1 and "parent_pid" in gone.stderr, gone.stderr

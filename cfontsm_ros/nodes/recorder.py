@@ -1,12 +1,15 @@
 """``recorder`` node: the package's topics into a crash-safe rosbag2 bag (MCAP), see
 :mod:`cfontsm_ros.record`. Parameters: ``path`` (the bag directory, must not exist),
-``topics`` (names from :data:`TYPES`), ``split_s``. Subscriptions are raw (no deserialising)
+``topics`` (names from :data:`TYPES`), ``split_s``, ``parent_pid``. Subscriptions are raw (no deserialising)
 and reliable with deep queues, so a message that reaches this process is kept. SIGINT closes
 the last file; after a SIGKILL the bag holds all but the last ``split_s``.
 """
 
 from __future__ import annotations
 
+import ctypes
+import os
+import signal
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -30,9 +33,7 @@ QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=His
 def start_recording(node, topics) -> None:
     """The ``record`` parameter of a node: when set, a ``recorder`` child process writes
     ``topics`` into that bag. It is told to stop (SIGINT) when the node stops or dies, even
-    by SIGKILL (Linux PR_SET_PDEATHSIG), so its bag is then complete."""
-    import ctypes
-    import signal
+    by SIGKILL (the recorder's ``parent_pid``), so its bag is then complete."""
     import subprocess
     import sys
 
@@ -43,15 +44,12 @@ def start_recording(node, topics) -> None:
     if not path:
         return
 
-    def die_with_parent():
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
-
     names = ["/" + t.lstrip("/") for t in topics]
     before = [node.count_subscribers(t) for t in names]
     node.recording = subprocess.Popen(
         [sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-r", f"__node:={node.get_name()}_recorder",
-         "-p", f"path:={path}", "-p", f"topics:=[{','.join(t.lstrip('/') for t in topics)}]"],
-        preexec_fn=die_with_parent)
+         "-p", f"path:={path}", "-p", f"topics:=[{','.join(t.lstrip('/') for t in topics)}]",
+         "-p", f"parent_pid:={os.getpid()}"])
     # start-up waits until the recorder listens, so it misses none of this node's messages
     end = time.monotonic() + 20.0
     while any(node.count_subscribers(t) <= b for t, b in zip(names, before)):
@@ -84,6 +82,14 @@ class RecorderNode(Node):
         topics = list(self.declare_parameter("topics", DEFAULT_TOPICS, descriptor(
             "topics to record", read_only=True, constraints=f"from {sorted(TYPES)}")).value)
         split_s = self.declare_parameter("split_s", 1.0, descriptor("seconds per file", 0.1, 60.0, read_only=True)).value
+        parent = self.declare_parameter("parent_pid", 0, descriptor(
+            "stop (as on SIGINT) when this process ends, even killed; 0: no parent", read_only=True)).value
+        if parent:
+            # PR_SET_PDEATHSIG, here rather than in a preexec_fn: Python between fork and exec
+            # in a process with DDS threads can deadlock. The parent may have died before it.
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGINT)
+            if os.getppid() != parent:
+                raise ValueError(f"parameter 'parent_pid' = {parent}: that process has already ended")
         if not path:
             raise ValueError("parameter 'path': the bag directory to write")
         unknown = [t for t in topics if t.lstrip("/") not in TYPES]
