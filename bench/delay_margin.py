@@ -28,7 +28,7 @@ def main():
     args = p.parse_args()
     base = Scenario.load("slow_loop")
     ms = 1e3 * base.dt
-    print(f"{'controller':10s} {'delay':>8s} {'RMSE mrad':>16s} {'max |e| mrad':>16s} {'RMSE / 1 period':>16s}")
+    print(f"{'controller':18s} {'delay':>8s} {'RMSE mrad':>16s} {'max |e| mrad':>16s} {'RMSE / 1 period':>16s}")
     for kind in args.controllers:
         ref = None
         for d in args.delays:
@@ -38,7 +38,7 @@ def main():
             rmse = [1e3 * x for x in m["rmse"]]
             ref = ref or (rmse if d == 1 else None)
             ratio = "/".join(f"{a / b:.1f}" for a, b in zip(rmse, ref)) if ref else "-"
-            print(f"{kind:10s} {d * ms:6.0f}ms {rmse[0]:7.2f} /{rmse[1]:7.2f} "
+            print(f"{kind:18s} {d * ms:6.0f}ms {rmse[0]:7.2f} /{rmse[1]:7.2f} "
                   f"{1e3 * m['max_abs_error'][0]:7.1f} /{1e3 * m['max_abs_error'][1]:7.1f} {ratio:>16s}"
                   + (f"  diverged: {m['reason']}" if m["diverged"] else ""), flush=True)
 

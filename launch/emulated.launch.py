@@ -22,7 +22,9 @@ def generate_launch_description():
         DeclareLaunchArgument("protocol", default_value="mit"),
         DeclareLaunchArgument("feedback", default_value="link"),
         DeclareLaunchArgument("controller_type", default_value="cfontsm"),
-        Node(package="cfontsm_ros", executable="emulated_arm", name="emulated_arm", output="screen",
+        # no name=: it would rename both nodes of the process (bridge, drive_emulator), and
+        # the hardware file's sections are by those names
+        Node(package="cfontsm_ros", executable="emulated_arm", output="screen",
              parameters=[hardware, {"feedback": LaunchConfiguration("feedback")}]),
         Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
              parameters=[os.path.join(cfg, "controller.yaml"),

@@ -1,5 +1,6 @@
 """`colcon build` of the package (colcon from PyPI) lays out what `ros2 run` and `ros2 launch` use."""
 
+import re
 import shutil
 import subprocess
 import sys
@@ -21,7 +22,9 @@ def test_colcon_build_install_layout(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     prefix = tmp_path / "install" / "cfontsm_ros"
-    for exe in ("controller", "sim_plant", "bridge", "drive_emulator", "emulated_arm", "cfontsm"):
+    exes = re.findall(r'"(\w+) = cfontsm_ros\.', (ROOT / "setup.py").read_text())  # every console script
+    assert {"controller", "sim_plant", "bridge", "recorder"} <= set(exes), exes
+    for exe in exes:
         assert (prefix / "lib" / "cfontsm_ros" / exe).is_file(), exe
     assert (prefix / "share" / "ament_index" / "resource_index" / "packages" / "cfontsm_ros").is_file()
     share = prefix / "share" / "cfontsm_ros"

@@ -187,7 +187,7 @@ def test_signals_in_each_mode_end_with_zero_torque(rec, nodes, sig, mode):
     ("fault.malformed_hz:=200.0", "running"),
     ("fault.silent_at:=12.0", "fault"),   # s after the emulator started: after the enable
     ("fault.fault_at:=12.0", "fault"),
-])
+], ids=["drop", "malformed", "silent", "fault_at"])  # the README's fault matrix names them so
 def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
     """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled."""
     nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, "bridge:feedback_timeout:=0.1"])
