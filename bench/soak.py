@@ -3,7 +3,7 @@ The tracking error is the controller's own (``~/state`` row e = q_d - q measured
 in the first and last window: recording every message of an hour would load the machine it
 measures.
 
-    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--json F]
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--pin] [--json F]
     python bench/soak.py --stack can ...
 
 ``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
@@ -15,6 +15,8 @@ p50/p99, averaged) and tracking RMSE in the first and the last window, and the f
 (each is counted and the node enabled again, so the run goes on), each with the CPU time the
 hypervisor stole in that second (``steal`` in /proc/stat: the VM was not running at all).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
+``--pin``: the controller on the last CPU, the other node and this script on the rest
+(``cpu_affinity``; needs no privilege, unlike the priorities).
 """
 
 from __future__ import annotations
@@ -46,16 +48,21 @@ def steal_ms() -> list[float]:
         return [int(line.split()[8]) * tick_ms for line in f if line.startswith("cpu") and line[3].isdigit()]
 
 
-def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int) -> dict:
+def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int, pin: bool) -> dict:
     cfg = config_dir()
     procs = {}
     prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
+    every = list(range(os.cpu_count()))
+    loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
+    os.sched_setaffinity(0, rest)  # this script
+    plant = prio + [f"cpu_affinity:={rest}"]
     if stack == "sim":
-        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], prio)
+        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)
     else:
-        procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], prio + [
+        procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], plant + [
             "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}"])
-    procs["controller"] = start_node("controller", [cfg / "controller.yaml"], prio + [f"state_timeout:={timeout}"])
+    procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
+                                     prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}"])
     return procs
 
 
@@ -68,14 +75,15 @@ def main():
     p.add_argument("--timeout", type=float, default=0.05, help="state/feedback/command timeouts, s")
     p.add_argument("--priority", type=int, default=0, help="the nodes' thread_priority (SCHED_FIFO), 0 = normal")
     p.add_argument("--middleware-priority", type=int, default=0, help="the nodes' middleware_priority")
+    p.add_argument("--pin", action="store_true", help="controller on the last CPU, the rest elsewhere")
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args()
     ros_env()
-    procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority)
+    procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin)
     rec = Recorder(record=False)
     rate = 1000.0
     out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority,
-           "middleware_priority": args.middleware_priority}
+           "middleware_priority": args.middleware_priority, "pinned": args.pin}
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
     errors, sub = {}, None   # window index -> raw ~/state messages (rows e, s, N_hat x joints)
