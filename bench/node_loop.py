@@ -57,7 +57,8 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False) -> dict:
     every = list(range(os.cpu_count()))
     loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
-    os.sched_setaffinity(0, rest)  # this script (the recorder)
+    if pin:
+        os.sched_setaffinity(0, rest)  # this script (the recorder)
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
     ctrl = start_node("controller", extra=extra + ["autostart:=true", f"cpu_affinity:={loop}"])

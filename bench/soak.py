@@ -54,7 +54,8 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
     prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
     every = list(range(os.cpu_count()))
     loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
-    os.sched_setaffinity(0, rest)  # this script
+    if pin:
+        os.sched_setaffinity(0, rest)  # this script
     plant = prio + [f"cpu_affinity:={rest}"]
     if stack == "sim":
         procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)
