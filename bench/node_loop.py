@@ -19,12 +19,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
 
-from cfontsm_ros.demo import Recorder, ros_env, start_node, stop_node
+from cfontsm_ros.demo import Recorder, ros_env, split_cpus, start_node, stop_node
 
 BARE = r'''
 import json, sys, time, signal
@@ -55,10 +54,7 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 
 
 def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False) -> dict:
-    every = list(range(os.cpu_count()))
-    loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
-    if pin:
-        os.sched_setaffinity(0, rest)  # this script (the recorder)
+    loop, rest = split_cpus(pin)  # this script (the recorder) goes with the rest
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
     ctrl = start_node("controller", extra=extra + ["autostart:=true", f"cpu_affinity:={loop}"])

@@ -30,7 +30,7 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import Recorder, enable_nodes, ros_env, start_node, stop_node
+from cfontsm_ros.demo import Recorder, enable_nodes, ros_env, split_cpus, start_node, stop_node
 
 
 def rss_mib(pid: int) -> float:
@@ -52,10 +52,7 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
     cfg = config_dir()
     procs = {}
     prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
-    every = list(range(os.cpu_count()))
-    loop, rest = (every[-1:], every[:-1]) if pin and len(every) > 1 else (every, every)
-    if pin:
-        os.sched_setaffinity(0, rest)  # this script
+    loop, rest = split_cpus(pin)
     plant = prio + [f"cpu_affinity:={rest}"]
     if stack == "sim":
         procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)

@@ -34,6 +34,17 @@ def start_node(module: str, params=(), extra=()) -> subprocess.Popen:
     return subprocess.Popen(cmd, env=ros_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
+def split_cpus(pin: bool) -> tuple[list, list]:
+    """``(loop, rest)``: the CPUs for the controller and for everything else, as
+    ``cpu_affinity`` values. Pinned, the loop gets the last CPU and this process moves to the
+    rest; otherwise both are every CPU (the nodes' default) and nothing is moved."""
+    every = list(range(os.cpu_count()))
+    if not pin or len(every) < 2:
+        return every, every
+    os.sched_setaffinity(0, every[:-1])
+    return every[-1:], every[:-1]
+
+
 def stop_node(proc: subprocess.Popen, timeout: float = 10.0) -> int:
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)

@@ -70,6 +70,20 @@ def declare_loop_parameters(node, default: str = "events") -> None:
         raise ValueError(f"parameter 'cpu_affinity' = {list(cpus)}: a non-empty subset of the CPUs {every}")
 
 
+def _threads() -> list[int]:
+    """Ids of this process's threads now."""
+    return [int(t) for t in os.listdir("/proc/self/task")]
+
+
+def _each_thread(tids, call) -> None:
+    """``call(tid)`` for each thread id, skipping threads that ended meanwhile."""
+    for tid in tids:
+        try:
+            call(tid)
+        except ProcessLookupError:
+            pass
+
+
 def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor thread",
                         name: str = "thread_priority") -> None:
     """Run ``threads`` (thread ids, 0 = the calling one: the executor's) under SCHED_FIFO at
@@ -79,11 +93,7 @@ def set_thread_priority(node, priority: int, threads=(0,), what: str = "executor
     if priority <= 0:
         return
     try:
-        for tid in threads:
-            try:
-                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
-            except ProcessLookupError:
-                pass  # the thread ended meanwhile
+        _each_thread(threads, lambda tid: os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority)))
     except OSError as exc:
         node.get_logger().warning(
             f"{name} {priority}: SCHED_FIFO refused ({exc.strerror}); running at normal priority. "
@@ -97,7 +107,7 @@ def set_middleware_priority(node, priority: int) -> None:
     threads that receive and send (and the drive emulator's), so a message's way to and from
     the executor does not wait on the normal scheduler either."""
     me = threading.get_native_id()
-    others = [int(t) for t in os.listdir("/proc/self/task") if int(t) != me]
+    others = [t for t in _threads() if t != me]
     set_thread_priority(node, priority, others, f"{len(others)} middleware threads", "middleware_priority")
 
 
@@ -109,11 +119,7 @@ def set_cpu_affinity(node, cpus) -> None:
     if cpus == set(range(os.cpu_count())):
         return  # the default: as started (a taskset around the node stays in force)
     try:
-        for tid in os.listdir("/proc/self/task"):
-            try:
-                os.sched_setaffinity(int(tid), cpus)
-            except ProcessLookupError:
-                pass  # the thread ended meanwhile
+        _each_thread(_threads(), lambda tid: os.sched_setaffinity(tid, cpus))
     except OSError as exc:  # EINVAL: none of them in this cgroup's cpuset
         node.get_logger().warning(f"cpu_affinity {sorted(cpus)} refused ({exc.strerror}); threads stay "
                                   f"on CPUs {sorted(os.sched_getaffinity(0))}")
