@@ -36,13 +36,22 @@ def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
 def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     plant, _ = start_loop(rec, nodes)
     rec.spin_for(1.0)
+    rec.decode()
+    t_stop = time.time()  # ROS (system) time, as the commands' stamps
     os.kill(plant.pid, signal.SIGSTOP)
-    t_stop = time.monotonic()
-    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after SIGSTOP")
-    reaction = time.monotonic() - t_stop
-    assert reaction < 1.0, reaction
-    d = diag(rec)
-    assert d["mode"] == "fault" and "stale" in d["cause"] and d["level"] == 2, d
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 5.0, "zero torque after SIGSTOP")
+    after = [(s - t_stop, v) for s, _, v in rec.data["motor_torque_cmd"] if s > t_stop]
+    # No torque from a state older than state_timeout (50 ms): the plant's last state is
+    # stamped before t_stop, so every later command is zero.
+    assert all(v == [0.0, 0.0] for t, v in after if t > 0.05), after[-5:]
+    # The first zero command normally comes at 50 ms. A frozen plant can also hold the
+    # controller inside its publish for up to 1 s (Fast DDS shared-memory health check, see
+    # bench/frozen_peer.py); then the first command after that is zero.
+    reaction = next(t for t, v in after if v == [0.0, 0.0])
+    assert reaction < 1.5, reaction
+    wait_for(rec, lambda: rec.diagnostics.get("controller: loop", {}).get("mode") == "fault", 5.0, "fault")
+    d = rec.diagnostics["controller: loop"]
+    assert "stale" in d["cause"] and d["level"] == 2, d
     os.kill(plant.pid, signal.SIGCONT)
     rec.spin_for(1.0)
     assert diag(rec)["mode"] == "fault"  # stays in fault until enabled again
