@@ -58,7 +58,8 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
         procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)
     else:
         procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], plant + [
-            "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}"])
+            "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}",
+            f"drive_timeout_ms:={max(100, round(2000 * timeout))}"])
     procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
                                      prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}"])
     return procs

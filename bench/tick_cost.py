@@ -24,6 +24,29 @@ from cfontsm_ros.demo import ros_env
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 
 PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick")
+REFERENCE_LOOPS = 200
+
+
+def _fixed_work() -> float:
+    x = 0.0
+    for i in range(REFERENCE_LOOPS):
+        x += i * 0.5
+    return x
+
+
+def run_reference(ticks: int, sleep: float) -> dict:
+    """The empty timing pair and the fixed work, timed as the tick's parts are."""
+    pc = time.perf_counter
+    out = np.empty((ticks, 2))
+    for k in range(ticks):
+        if sleep:
+            time.sleep(sleep)
+        a = pc()
+        b = pc()
+        _fixed_work()
+        out[k] = (b - a, pc() - b)
+    us = out[ticks // 10:] * 1e6
+    return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(("timing pair", "fixed work"))}
 
 
 def run(node, msg, ticks: int, sleep: float) -> dict:
@@ -68,11 +91,13 @@ def main():
     if not ok:
         raise SystemExit(why)
     node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in: steady state
-    hot = run(node, msg, args.ticks, 0.0)
-    cold = run(node, msg, args.ticks, 1.0 / node.rate_hz)
+    hot = run(node, msg, args.ticks, 0.0) | run_reference(args.ticks, 0.0)
+    cold = run(node, msg, args.ticks, 1.0 / node.rate_hz) | run_reference(args.ticks, 1.0 / node.rate_hz)
     print(f"controller {args.controller}, {args.ticks} ticks each; µs")
     print(f"  {'part':<11} {'hot p50':>8} {'p90':>7} {'p99':>7}   {'cold p50':>8} {'p90':>7} {'p99':>7}   cold/hot p50")
-    for part in PARTS:
+    for part in hot:
+        if part == "timing pair":
+            print(f"  reference: plain Python, {REFERENCE_LOOPS} multiply-adds, no ROS")
         h, c = hot[part], cold[part]
         print(f"  {part:<11} {h[0]:8.1f} {h[1]:7.1f} {h[2]:7.1f}   {c[0]:8.1f} {c[1]:7.1f} {c[2]:7.1f}   {c[0] / h[0]:6.2f}x")
     node.destroy_node()

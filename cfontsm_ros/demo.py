@@ -249,8 +249,10 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     cfg = config_dir()
     if emulate:
         # the same allowance for a stalled process as the controller's state_timeout
+        # (the drives' own watchdog at twice that: a stall trips the bridge's first)
         arm = [f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}",
-               f"bridge:command_timeout:={state_timeout}"] + ([f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else [])
+               f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={max(100, round(2000 * state_timeout))}"]
+        arm += [f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else []
         procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
     else:
         procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"])], ["sim_plant"]

@@ -13,6 +13,8 @@
     direction: [1, -1]           # joint2's motor is mounted mirrored
     ratio: [2.0, 2.0]            # cable pulley only: AK firmware reports the output shaft
     offset: [0.0, 0.0]           # rad, motor side, at joint zero (or zero with ~/set_zero)
+    drive_timeout_ms: 100        # the motors' own CAN timeout: set it in the vendor's tool too (no
+                                 # MIT frame sets it); without it a stalled bridge leaves torque held
     mit:                         # the AK80-6 table of your firmware version: check it
       position_range: [-12.5, 12.5]  # rad
       velocity_range: [-76.0, 76.0]  # rad/s

@@ -132,6 +132,44 @@ def test_drive_silent_faults_within_the_feedback_timeout(rig, protocol):
     _assert_safe(r, "no feedback" if protocol == "mit" else "", answering=False)
 
 
+def _stall_master(r, seconds):
+    """The bridge is not cycled, as when its process stalls; the emulated drives run on.
+    Returns how long the drives took to remove torque (or ``seconds``)."""
+    t0 = time.monotonic()
+    while r.emu.tau_motor.any() and time.monotonic() - t0 < seconds:
+        time.sleep(0.002)
+    return time.monotonic() - t0
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_a_stalled_master_leaves_no_torque_held(rig, protocol):
+    """The drives' own watchdog (drive_timeout_ms): CiA 402 faults with EMCY 0x8250, MIT
+    motors apply zero torque until the next frame. Without it the last torque is held."""
+    held = rig(protocol)
+    held.enable()
+    held.run(0.1, tau=[2.0, -1.0])
+    assert _stall_master(held, 0.3) >= 0.3 and np.abs(held.emu.tau_motor).min() > 0.1
+    r = rig(protocol, drive_timeout_ms=100)
+    if protocol == "cia402":
+        assert [node.sdo[0x1400][5].raw for node in r.emu.nodes] == [100, 100]  # written at start-up
+    r.enable()
+    r.run(0.1, tau=[2.0, -1.0])
+    assert np.abs(r.emu.tau_motor).min() > 0.1
+    took = _stall_master(r, 2.0)
+    assert not r.emu.tau_motor.any() and 0.08 < took < 0.1 + 0.3, took  # + a stall of this machine
+    assert r.emu.timeouts == 2
+    r.run(0.5, tau=[2.0, -1.0], until=_until_fault)
+    _assert_safe(r, "", answering=protocol == "cia402")
+    assert "bridge cycle" in r.bridge.cause or "EMCY 0x8250" in r.bridge.cause, r.bridge.cause  # its late cycle
+    if protocol == "cia402":
+        assert all("EMCY 0x8250" in e for e in r.drives.last_emcy), r.drives.last_emcy
+    assert r.bridge.reset_fault()[0]
+    r.run(0.1)
+    r.enable()
+    r.run(0.05, tau=[2.0, -1.0])
+    assert r.bridge.mode is Mode.RUNNING and np.abs(r.emu.tau_motor).min() > 0.1
+
+
 def test_cia402_emcy_faults_and_reset_brings_it_back(rig):
     r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1))
     r.enable()

@@ -4,6 +4,7 @@ services from a test node. Bounds are generous: 2 shared cores."""
 
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -21,6 +22,7 @@ CFG = config_dir()
 PROTOCOLS = ("mit", "cia402")
 # behaviour, not timing: a websocket relay on 2 shared cores stalls frames for 200 ms at times
 SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0"]
+DRIVE_SLACK = ["drive_timeout_ms:=2000"]  # the drives' own watchdog on the master
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +42,8 @@ def rec():
 def hardware():
     procs = []
 
-    def start(protocol, extra=()):
-        procs.extend(start_hardware(protocol, SLACK + list(extra)))
+    def start(protocol, extra=(), emulator_extra=()):
+        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + list(extra), DRIVE_SLACK + list(emulator_extra)))
         return procs
 
     yield start
@@ -113,6 +115,39 @@ def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, pr
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
+    """SIGSTOP the bridge (a hung master, or one held in a publish by a frozen subscriber:
+    bench/frozen_peer.py): the drives, in their own process, remove torque after their
+    drive_timeout_ms. Without that watchdog they would hold the last torque."""
+    bridge, _ = hardware(protocol, ["drive_timeout_ms:=300"], ["drive_timeout_ms:=300"])
+    wait_joint_states(rec)
+    assert rec.enable(True, node="bridge")[0]
+    end = time.monotonic() + 5.0     # until the drives apply it (the enable takes some cycles)
+    while not (rec.plant and np.abs(rec.plant[-1].effort).min() > 0.5) and time.monotonic() < end:
+        hold_torque(rec, [1.5, -0.8], 0.05)
+    assert np.abs(rec.plant[-1].effort).min() > 0.5, rec.plant[-1].effort
+    zero = 0.006    # MIT's nearest code to zero, times the ratio
+    t_stop = time.time()
+    os.kill(bridge.pid, signal.SIGSTOP)
+    try:
+        rec.plant.clear()
+        assert rec.spin_for(5.0, until=lambda: rec.plant and np.allclose(rec.plant[-1].effort, 0.0, atol=zero))
+        m = next(m for m in rec.plant if np.allclose(m.effort, 0.0, atol=zero))
+        took = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec - t_stop
+    finally:
+        os.kill(bridge.pid, signal.SIGCONT)
+    assert took < 0.3 + 1.0, took   # + a websocket stall on this shared machine
+    rec.diagnostics.pop("drive_emulator: drives", None)
+    assert rec.spin_for(3.0, until=lambda: "drive_emulator: drives" in rec.diagnostics)
+    assert int(rec.diagnostics["drive_emulator: drives"]["watchdog_timeouts"]) >= 1
+    if protocol == "cia402":        # the drive faulted and the bridge, back, heard why
+        drive = "bridge: drive 1 (joint1)"
+        assert rec.spin_for(3.0, until=lambda: "0x8250" in rec.diagnostics.get(drive, {}).get("last_emcy", "")), \
+            rec.diagnostics.get(drive)
+        assert rec.spin_for(3.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     hardware(protocol)
     wait_joint_states(rec)
@@ -143,6 +178,7 @@ def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
     hw = str(CFG / f"hardware_{protocol}.yaml")
     for extra, expect in ((["-p", "protocol:=canfd"], "protocol"),
                           (["-p", "bridge:ratio:=[0.0, 1.0]"], "ratio"),
+                          (["-p", "drive_timeout_ms:=2"], "drive_timeout_ms"),   # 2 cycles: trips on jitter
                           ([], "cannot start")):               # socketcan can0: not on this machine
         out = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.bridge", "--ros-args", "--params-file", hw,
                               *extra], env=env, capture_output=True, text=True, timeout=60)

@@ -2,7 +2,8 @@
 
 Start-up (blocking, through the ``canopen`` library): NMT pre-operational; SDO reads of the
 rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10, the interpolation period
-0x60C2, max torque 0x6072, the heartbeat period 0x1017; PDO maps; NMT operational. Then the
+0x60C2, max torque 0x6072, the heartbeat period 0x1017; PDO maps and RPDO1's event timer
+0x1400:05 (the drive's deadline for commands); NMT operational. Then the
 receive thread stops and every cycle drains the bus itself, so nothing runs behind the cycle:
 
 - RPDO1 (0x200 + id, master to drive): controlword 0x6040 (U16), target torque 0x6071 (I16)
@@ -35,6 +36,8 @@ RPDO1 = struct.Struct("<Hh")   # controlword, target torque (per mille of rated)
 TPDO1 = struct.Struct("<Hi")   # statusword, position actual (increments)
 TPDO2 = struct.Struct("<ih")   # velocity actual (drive units), torque actual (per mille)
 SYNC_ID = 0x080
+RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadline), ms
+EMCY_RPDO_TIMEOUT = 0x8250
 NMT_OPERATIONAL = 5
 
 
@@ -80,8 +83,9 @@ def object_dictionary(node_id: int) -> ObjectDictionary:
         kind = "RPDO" if com < 0x1800 else "TPDO"
         no = (com & 0xFF) + 1
         od.add_object(_record(f"{kind}{no} communication parameter", com, (
-            ("Highest sub-index", dt.UNSIGNED8, 2), ("COB-ID", dt.UNSIGNED32, cob + node_id),
-            ("Transmission type", dt.UNSIGNED8, 1))))
+            ("Highest sub-index", dt.UNSIGNED8, 5), ("COB-ID", dt.UNSIGNED32, cob + node_id),
+            ("Transmission type", dt.UNSIGNED8, 1), ("Inhibit time", dt.UNSIGNED16, 0),
+            ("Reserved", dt.UNSIGNED8, 0), ("Event timer", dt.UNSIGNED16, 0))))
         od.add_object(_record(f"{kind}{no} mapping parameter", mapping,
                               [("Number of mapped objects", dt.UNSIGNED8, 0)]
                               + [(f"Mapped object {k}", dt.UNSIGNED32, 0) for k in range(1, 9)],
@@ -93,10 +97,13 @@ class Cia402Drives(Drives):
     protocol = "cia402"
 
     def __init__(self, bus: can.BusABC, node_ids, counts_per_rev, velocity_factor,
-                 torque_limit, rate_hz: float, heartbeat_ms: int = 100, eds: str = ""):
+                 torque_limit, rate_hz: float, heartbeat_ms: int = 100, eds: str = "",
+                 drive_timeout_ms: int = 0):
         """``counts_per_rev``: position increments per motor turn; ``velocity_factor``: rad/s
         per unit of 0x606C; ``torque_limit``: N m per motor, written to 0x6072 so the drive
-        enforces it too; ``eds``: a vendor EDS file, or empty for :func:`object_dictionary`."""
+        enforces it too; ``eds``: a vendor EDS file, or empty for :func:`object_dictionary`;
+        ``drive_timeout_ms``: written to RPDO1's event timer 0x1400:05 (CiA 301 deadline
+        monitoring: the drive faults when no RPDO came for that long), 0 leaves it alone."""
         super().__init__(bus, node_ids)
         n = len(self.ids)
         self.rad_per_count = 2 * math.pi / np.asarray(counts_per_rev, float)
@@ -105,6 +112,7 @@ class Cia402Drives(Drives):
         if self.rad_per_count.shape != (n,) or self.velocity_factor.shape != (n,) or self.torque_limit.shape != (n,):
             raise ValueError("counts_per_rev, velocity_factor and torque_limit need one value per drive")
         self.rate_hz, self.heartbeat_ms, self.eds = rate_hz, int(heartbeat_ms), eds
+        self.drive_timeout_ms = int(drive_timeout_ms)
         self.rated_mnm = [0] * n
         self.network = canopen.Network(bus)
         self.nodes = []
@@ -171,6 +179,13 @@ class Cia402Drives(Drives):
             m.cob_id, m.trans_type, m.enabled = cob + node.id, 1, True
             m.save()
             m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
+        if self.drive_timeout_ms:
+            # the drive's own watchdog: if this process stalls, the drive removes torque
+            try:
+                node.sdo[RPDO1_COM][5].raw = self.drive_timeout_ms
+            except (KeyError, canopen.SdoAbortedError) as exc:
+                raise RuntimeError(f"CiA 402 drive {node.id}: RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms "
+                                   f"refused ({exc}); drive_timeout_ms: 0 runs without it") from exc
 
     # -- frames -----------------------------------------------------------------------------
     def poll(self, now: float) -> None:

@@ -9,6 +9,12 @@ the plant's motor angle ``th`` through the transmission; with ``feedback="link"`
 a joint-side encoder (as a dual-loop drive does), the link angle ``q`` scaled the same way,
 so one transmission setting serves both.
 
+Each drive keeps its own watchdog on the master, as a drive on the arm should: a CiA 402 drive
+faults (EMCY 0x8250, torque off) when no RPDO came within RPDO1's event timer 0x1400:05 (which
+the master writes), an MIT motor applies zero torque when no frame came within
+``mit_can_timeout`` (the motors' own CAN-timeout setting; the protocol cannot set it) until the
+next one. So a stalled master leaves no torque held.
+
 Faults are injected by :class:`Faults`. Times are seconds since :meth:`DriveEmulator.start`.
 """
 
@@ -27,7 +33,7 @@ import numpy as np
 from ..plant import CableDrivenArm
 from . import cia402, mit
 from .cia402 import State
-from .cia402_drives import RPDO1, SYNC_ID, TPDO1, TPDO2, object_dictionary
+from .cia402_drives import EMCY_RPDO_TIMEOUT, RPDO1, RPDO1_COM, SYNC_ID, TPDO1, TPDO2, object_dictionary
 from .transmission import Transmission
 
 NMT_CODE = {"OPERATIONAL": 5, "PRE-OPERATIONAL": 127, "STOPPED": 4, "INITIALISING": 0}
@@ -57,7 +63,7 @@ class DriveEmulator:
                  plant: CableDrivenArm, q0=(-math.pi / 2, 0.0), rate_hz: float = 1000.0,
                  mit_ranges=None, mit_reply_id: int = 0, rated_torque_mnm=None,
                  counts_per_rev=None, velocity_factor=None, faults: Faults = Faults(),
-                 feedback: str = "motor"):
+                 feedback: str = "motor", mit_can_timeout: float = 0.0):
         if protocol not in ("mit", "cia402"):
             raise ValueError(f"protocol {protocol!r}: one of 'mit', 'cia402'")
         if feedback not in ("motor", "link"):
@@ -74,6 +80,9 @@ class DriveEmulator:
         self._queue: list = []            # (due, seq, arbitration id, data) of delayed replies
         self._seq = 0
         self.frames_in = self.frames_out = 0
+        self.mit_can_timeout = float(mit_can_timeout)   # s, 0: the motors keep the last command
+        self._cmd_at = [0.0] * n          # now() of the newest command per drive
+        self.timeouts = 0                 # times a drive's watchdog removed torque
         if protocol == "mit":
             self.ranges = list(mit_ranges or [mit.MitRanges()] * n)
             self.reply_id = mit_reply_id
@@ -154,6 +163,7 @@ class DriveEmulator:
                 self._on_frame(msg)
             msg = self.bus.recv(0.0)
         t = self.now()
+        self._watchdogs(t)
         if self.protocol == "cia402":
             self._heartbeats(t)
         self._malformed(t)
@@ -204,6 +214,23 @@ class DriveEmulator:
             self.tau_motor[i] = 0.0
             self.nodes[i].emcy.send(self.faults.emcy_code, 0x03)
 
+    def _watchdogs(self, t: float) -> None:
+        """Each drive's deadline on the master's commands (see the module docstring)."""
+        for i in range(len(self.ids)):
+            if self.protocol == "mit":
+                late = self._motor_mode[i] and 0 < self.mit_can_timeout < t - self._cmd_at[i]
+                if late and self.tau_motor[i] != 0.0:
+                    self.tau_motor[i] = 0.0
+                    self.timeouts += 1
+            elif self._state[i] is State.OPERATION_ENABLED:
+                deadline = self.nodes[i].sdo[RPDO1_COM][5].raw * 1e-3
+                if 0 < deadline < t - self._cmd_at[i]:
+                    self._state[i] = State.FAULT
+                    self.tau_motor[i] = 0.0
+                    self.timeouts += 1
+                    if not self.silent:  # a drive cut off the bus faults all the same, unheard
+                        self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
+
     # -- MIT --------------------------------------------------------------------------------------
     def _on_frame(self, msg: can.Message) -> None:
         if self.protocol == "cia402":
@@ -212,6 +239,7 @@ class DriveEmulator:
         i = self._index.get(msg.arbitration_id)
         if i is None or msg.dlc != 8 or i in self._dead:
             return
+        self._cmd_at[i] = self.now()
         data = bytes(msg.data)
         if data == mit.ENTER_MOTOR_MODE:
             self._motor_mode[i] = True
@@ -241,6 +269,7 @@ class DriveEmulator:
     def _on_rpdo(self, cob_id, data, timestamp) -> None:
         i = self._index[cob_id - 0x200]
         if len(data) == RPDO1.size and self.nmt(i) == "OPERATIONAL":
+            self._cmd_at[i] = self.now()
             cw, self._target[i] = RPDO1.unpack(data)
             self._state[i] = cia402.drive_transition(self._state[i], cw, self._cw[i])
             self._cw[i] = cw

@@ -25,16 +25,18 @@ COUNTS_PER_REV = (16384, 8192)
 
 class VirtualArm:
     """Two drives of ``protocol`` behind a :class:`Bridge` (joints ``joint1``, ``joint2``;
-    direction +1/-1, ratio 2/3, offset 0.1/-0.2 rad so every conversion shows)."""
+    direction +1/-1, ratio 2/3, offset 0.1/-0.2 rad so every conversion shows);
+    ``drive_timeout_ms``: the drives' own watchdog on the master (0: none)."""
 
     def __init__(self, protocol: str, faults: Faults = Faults(), rate_hz: float = 1000.0,
-                 feedback: str = "motor", **limits):
+                 feedback: str = "motor", drive_timeout_ms: int = 0, **limits):
         self.channel = uuid.uuid4().hex
         self.buses = [can.Bus(interface="virtual", channel=self.channel) for _ in range(2)]
         self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
         self.emulator = DriveEmulator(self.buses[1], protocol, NODE_IDS, self.tr, reference_arm(),
                                       rate_hz=rate_hz, rated_torque_mnm=list(RATED_MNM),
-                                      counts_per_rev=list(COUNTS_PER_REV), faults=faults, feedback=feedback)
+                                      counts_per_rev=list(COUNTS_PER_REV), faults=faults, feedback=feedback,
+                                      mit_can_timeout=drive_timeout_ms * 1e-3)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emulator.run, kwargs=dict(should_stop=self._stop.is_set),
                                         daemon=True)
@@ -43,7 +45,7 @@ class VirtualArm:
             self.drives = MitDrives(self.buses[0], NODE_IDS, [mit.MitRanges()] * 2)
         else:
             self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
-                                       [10.0, 5.0], rate_hz)
+                                       [10.0, 5.0], rate_hz, drive_timeout_ms=drive_timeout_ms)
         kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
                   position_upper=[3.0, 3.0], feedback_timeout=0.05)
         kw.update(limits)

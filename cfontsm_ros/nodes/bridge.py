@@ -50,6 +50,9 @@ class BridgeNode(Node):
         command_timeout = p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False)
         feedback_timeout = p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0)
         enable_timeout = p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0)
+        if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
+            raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
+                             f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
         self.add_on_set_parameters_callback(self._on_set)
 
         self.bus = hw.open_bus()
@@ -59,7 +62,7 @@ class BridgeNode(Node):
             else:
                 motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
                 drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
-                                      motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds)
+                                      motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
             self.bridge = Bridge(drives, hw.joints, hw.transmission, command_timeout=command_timeout,
                                  feedback_timeout=feedback_timeout, enable_timeout=enable_timeout, **limits)
             self.bridge.start()
@@ -86,6 +89,8 @@ class BridgeNode(Node):
         start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
         self.get_logger().info(f"{hw.protocol} drives {hw.node_ids} for {hw.joints} on "
                                f"{hw.interface}:{hw.channel} at {self.rate_hz:g} Hz; disabled until ~/enable")
+        if not hw.drive_timeout_ms:
+            self.get_logger().warning("drive_timeout_ms is 0: if this process stalls, the drives keep the last torque")
 
     def _on_set(self, params) -> SetParametersResult:
         for prm in params:

@@ -63,7 +63,8 @@ class DriveEmulatorNode(Node):
                                  reference_arm(payload=payload), q0=q0,
                                  mit_ranges=[hw.mit_ranges] * n, mit_reply_id=hw.mit_reply_id,
                                  rated_torque_mnm=rated, counts_per_rev=hw.counts_per_rev,
-                                 velocity_factor=hw.velocity_factor, faults=faults, feedback=feedback)
+                                 velocity_factor=hw.velocity_factor, faults=faults, feedback=feedback,
+                                 mit_can_timeout=hw.drive_timeout_ms * 1e-3)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set),
                                         daemon=True)
@@ -85,7 +86,8 @@ class DriveEmulatorNode(Node):
     def _diagnostics(self) -> None:
         e = self.emu
         values = dict(protocol=self.hw.protocol, frames_in=e.frames_in, frames_out=e.frames_out,
-                      silent=e.silent, plant_time_s=f"{e.plant.t:.3f}", running=self._thread.is_alive())
+                      silent=e.silent, plant_time_s=f"{e.plant.t:.3f}", running=self._thread.is_alive(),
+                      watchdog_timeouts=e.timeouts)
         level = "ok" if self._thread.is_alive() else "error"
         publish_diagnostics(self, self._pub_diag, [status(self, "drives", level, "emulating", values)])
 

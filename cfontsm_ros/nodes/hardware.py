@@ -30,6 +30,7 @@ class Hardware:
     velocity_factor: list
     heartbeat_ms: int
     eds: str
+    drive_timeout_ms: int
 
     def open_bus(self) -> can.BusABC:
         kw = dict(interface=self.interface, channel=self.channel)
@@ -76,7 +77,13 @@ def declare_hardware(node) -> Hardware:
     vel = list(p("cia402.velocity_factor", [2 * math.pi / 60] * n, "rad/s per unit of 0x606C (rpm: 2 pi / 60)"))
     heartbeat = p("cia402.heartbeat_ms", 100, "drive heartbeat period written to 0x1017, ms (0: not watched)")
     eds = p("cia402.eds", "", "vendor EDS file; empty: the generic objects of cia402_drives")
+    drive_timeout = p("drive_timeout_ms", 100,
+                      "the drives remove torque when no command came for this long, ms (0: they keep the last); "
+                      "CiA 402: written to RPDO1's event timer 0x1400:05; MIT: the motors' own CAN timeout, "
+                      "set with the vendor's tool (the emulator plays it)")
+    if not 0 <= drive_timeout <= 60000:
+        raise ValueError(f"parameter 'drive_timeout_ms' = {drive_timeout}: in 0..60000 ms")
     if len(counts) != n or len(vel) != n or not all(c > 0 for c in counts) or not all(v > 0 for v in vel):
         raise ValueError("parameters 'cia402.counts_per_rev' and 'cia402.velocity_factor': one positive value per joint")
     return Hardware(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
-                    counts, vel, heartbeat, eds)
+                    counts, vel, heartbeat, eds, drive_timeout)
