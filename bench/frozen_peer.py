@@ -67,7 +67,7 @@ def main():
             os.kill(frozen.pid, signal.SIGCONT)
             rec.spin_for(1.5)
             st = np.array([s for s, _, _ in rec.decode()[topic] if s >= t0 - 0.01])
-            gaps.append(float(np.diff(st).max()) if st.size > 1 else float("nan"))
+            gaps.append(float(np.diff(st).max()) if st.size > 1 else args.hold + 1.5)  # none: all of it
             if args.stack == "can":  # with its commands gone stale the arm may fall past the velocity limit
                 rec.call("bridge/reset_fault", Trigger, Trigger.Request(), timeout=5.0)
             enable_nodes(rec, nodes)

@@ -30,7 +30,7 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import Recorder, enable_nodes, ros_env, split_cpus, start_node, stop_node
+from cfontsm_ros.demo import Recorder, drive_timeout_ms, enable_nodes, ros_env, split_cpus, start_node, stop_node
 
 
 def rss_mib(pid: int) -> float:
@@ -59,7 +59,7 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
     else:
         procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], plant + [
             "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}",
-            f"drive_timeout_ms:={max(100, round(2000 * timeout))}"])
+            f"drive_timeout_ms:={drive_timeout_ms(timeout)}"])
     procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
                                      prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}"])
     return procs

@@ -31,8 +31,9 @@ class JointSample:
 class Bridge:
     def __init__(self, drives: Drives, joints, transmission: Transmission, torque_limit,
                  velocity_limit, position_lower, position_upper, command_timeout: float = 0.02,
-                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0):
-        """Limits are joint side, one per joint: N m, rad/s, rad."""
+                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0):
+        """Limits are joint side, one per joint: N m, rad/s, rad. ``drive_timeout``: the drives'
+        own timeout on commands (s, 0: none); a cycle later than it is a fault too."""
         self.drives, self.tr = drives, transmission
         self.jmap = JointMap(joints)
         n = len(self.jmap.joints)
@@ -50,6 +51,7 @@ class Bridge:
         if len(drives.ids) != n or len(transmission.ratio) != n:
             raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
+        self.drive_timeout = drive_timeout
         self.mode, self.cause = Mode.DISABLED, ""
         self.command_issue = "no command yet"   # why the last cycle sent zero (not a fault)
         self.zero_cycles = self.saturated_cycles = 0
@@ -132,11 +134,16 @@ class Bridge:
         for i, f in enumerate(d.faults):
             if f:
                 return f
-        # the bridge itself stalled while the drives could make torque: nobody watched them
+        # the bridge itself stalled while the drives could make torque: nobody watched them, and
+        # past their own timeout they removed it (MIT motors may need enabling again)
         # (disabled, a stall is harmless; at start-up this machine has stalled 335 ms)
-        if self.mode is Mode.RUNNING and self._gap > self.feedback_timeout:
-            return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: drives unwatched for "
-                    f"over the feedback timeout ({self.feedback_timeout * 1e3:.0f} ms)")
+        if self.mode is Mode.RUNNING:
+            if 0 < self.drive_timeout < self.feedback_timeout and self._gap > self.drive_timeout:
+                return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: over the drives' own "
+                        f"timeout ({self.drive_timeout * 1e3:.0f} ms), they removed torque")
+            if self._gap > self.feedback_timeout:
+                return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: drives unwatched for "
+                        f"over the feedback timeout ({self.feedback_timeout * 1e3:.0f} ms)")
         j = self.jmap.joints
         for i, t in enumerate(d.received_at):
             age = now - max(t, self._started)

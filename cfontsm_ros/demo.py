@@ -75,6 +75,12 @@ def _wait_for_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> 
     raise RuntimeError(f"drive_emulator did not serve port {port} within {timeout:g} s")
 
 
+def drive_timeout_ms(state_timeout: float) -> int:
+    """The emulated drives' watchdog for a stack given ``state_timeout`` s against stalls:
+    twice that (at least 100 ms), so a stall trips the bridge's own checks first."""
+    return max(100, round(2000 * state_timeout))
+
+
 def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
     """drive_emulator (serving a virtual CAN bus on a loopback port) and bridge for
     ``protocol`` (config/hardware_<protocol>.yaml); returns them, bridge first."""
@@ -249,9 +255,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     cfg = config_dir()
     if emulate:
         # the same allowance for a stalled process as the controller's state_timeout
-        # (the drives' own watchdog at twice that: a stall trips the bridge's first)
         arm = [f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}",
-               f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={max(100, round(2000 * state_timeout))}"]
+               f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}"]
         arm += [f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else []
         procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
     else:

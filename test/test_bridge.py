@@ -262,6 +262,8 @@ def test_stop_leaves_the_drives_disabled(rig, protocol):
         assert r.emu._motor_mode == [False, False]
     else:
         assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2
+        # no PDOs, so no RPDO deadline: a drive set to fault on it in any state does not
+        assert [r.emu.nmt(i) for i in range(2)] == ["PRE-OPERATIONAL"] * 2
     assert not r.emu.tau_motor.any()
 
 
@@ -291,6 +293,22 @@ def test_cia402_start_up_fails_clearly_without_drives():
         bus.shutdown()
 
 
+def test_cia402_start_up_stops_on_a_drive_without_the_rpdo_deadline(monkeypatch):
+    """A drive whose RPDO1 has no event timer (0x1400:05) cannot watch the bridge: the
+    start-up says so; ``drive_timeout_ms: 0`` would run without."""
+    import cfontsm_ros.can.emulator as emulator
+    full = emulator.object_dictionary
+
+    def no_deadline(node_id):
+        od = full(node_id)
+        del od[0x1400].subindices[5], od[0x1400].names["Event timer"]
+        return od
+
+    monkeypatch.setattr(emulator, "object_dictionary", no_deadline)
+    with pytest.raises(RuntimeError, match=r"drive 3: RPDO1 event timer 0x1400:05 = 100 ms not taken"):
+        VirtualArm("cia402", drive_timeout_ms=100)
+
+
 def test_a_late_cycle_while_disabled_is_no_fault(rig):
     r = rig("mit")
     r.run(0.05)
@@ -306,3 +324,9 @@ def test_a_late_bridge_cycle_is_named_as_such(rig):
     time.sleep(0.12)                                 # the bridge itself stalls
     r.run(0.01, tau=[0.5, 0.0])
     _assert_safe(r, "bridge cycle", answering=True)
+    # with the drives' own timeout shorter than the feedback timeout, that one counts
+    r = rig("mit", drive_timeout_ms=100, feedback_timeout=1.0)
+    r.enable()
+    time.sleep(0.15)
+    r.run(0.01, tau=[0.5, 0.0])
+    _assert_safe(r, "over the drives' own timeout (100 ms)", answering=True)

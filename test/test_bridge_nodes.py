@@ -119,7 +119,7 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
     """SIGSTOP the bridge (a hung master, or one held in a publish by a frozen subscriber:
     bench/frozen_peer.py): the drives, in their own process, remove torque after their
     drive_timeout_ms. Without that watchdog they would hold the last torque."""
-    bridge, _ = hardware(protocol, ["drive_timeout_ms:=300"], ["drive_timeout_ms:=300"])
+    bridge, _ = hardware(protocol, ["drive_timeout_ms:=500"], ["drive_timeout_ms:=500"])  # over relay stalls
     wait_joint_states(rec)
     assert rec.enable(True, node="bridge")[0]
     end = time.monotonic() + 5.0     # until the drives apply it (the enable takes some cycles)
@@ -136,15 +136,16 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
         took = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec - t_stop
     finally:
         os.kill(bridge.pid, signal.SIGCONT)
-    assert took < 0.3 + 1.0, took   # + a websocket stall on this shared machine
+    assert took < 0.5 + 1.0, took   # + a websocket stall on this shared machine
     rec.diagnostics.pop("drive_emulator: drives", None)
     assert rec.spin_for(3.0, until=lambda: "drive_emulator: drives" in rec.diagnostics)
     assert int(rec.diagnostics["drive_emulator: drives"]["watchdog_timeouts"]) >= 1
-    if protocol == "cia402":        # the drive faulted and the bridge, back, heard why
+    # back, the bridge faults: its cycle came later than the drives' timeout
+    assert rec.spin_for(3.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
+    if protocol == "cia402":        # and it heard the drive's EMCY
         drive = "bridge: drive 1 (joint1)"
         assert rec.spin_for(3.0, until=lambda: "0x8250" in rec.diagnostics.get(drive, {}).get("last_emcy", "")), \
             rec.diagnostics.get(drive)
-        assert rec.spin_for(3.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)

@@ -57,8 +57,13 @@ def test_demo_record_holds_what_the_nodes_published(tmp_path):
         counts = {c.topic: c.msgcount for c in r.connections}
     assert set(counts) == {"/joint_states", "/motor_torque_cmd", "/controller/reference", "/controller/state",
                            "/diagnostics"}
-    assert counts["/motor_torque_cmd"] > 2000 and counts["/diagnostics"] >= 3, counts
+    assert counts["/diagnostics"] >= 3, counts
     data = read_bag(tmp_path / "demo_bag")
+    # most of the commands the controller published while recording (one per tick; under load
+    # the recorder drops some: best effort, depth 1), whatever the machine's speed
+    stamps = [st for st, _, _ in data["motor_torque_cmd"]]
+    published = float(s["controller_diagnostics"]["rate_hz"]) * (stamps[-1] - stamps[0])
+    assert counts["/motor_torque_cmd"] > 0.5 * published > 1000, (counts, published)
     assert len(data["reference"]) == counts["/controller/reference"]
     from cfontsm_ros.cli import main
     assert main(["plot", str(tmp_path / "demo_bag"), "--out", str(tmp_path / "plots")]) == 0

@@ -180,12 +180,17 @@ class Cia402Drives(Drives):
             m.save()
             m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
         if self.drive_timeout_ms:
-            # the drive's own watchdog: if this process stalls, the drive removes torque
+            # the drive's own watchdog: if this process stalls, the drive signals it (EMCY
+            # 0x8250) and, as its fault reaction is set, removes torque. Raw SDO: any EDS.
+            value = struct.pack("<H", self.drive_timeout_ms)
             try:
-                node.sdo[RPDO1_COM][5].raw = self.drive_timeout_ms
-            except (KeyError, canopen.SdoAbortedError) as exc:
+                node.sdo.download(RPDO1_COM, 5, value)
+                back = node.sdo.upload(RPDO1_COM, 5)
+            except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
+                back = str(exc)
+            if back != value:
                 raise RuntimeError(f"CiA 402 drive {node.id}: RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms "
-                                   f"refused ({exc}); drive_timeout_ms: 0 runs without it") from exc
+                                   f"not taken ({back!r}); drive_timeout_ms: 0 runs without it")
 
     # -- frames -----------------------------------------------------------------------------
     def poll(self, now: float) -> None:
@@ -283,7 +288,11 @@ class Cia402Drives(Drives):
         self._resetting = [True] * len(self.ids)
 
     def stop(self) -> None:
+        """Disable, then NMT pre-operational: PDOs (and their deadline) no longer apply, so
+        the drives do not fault on the commands stopping."""
         self.send(np.zeros(len(self.ids)), enable=False)
+        for node in self.nodes:
+            node.nmt.state = "PRE-OPERATIONAL"
 
 
 def _state(statusword: int | None) -> State | None:

@@ -220,14 +220,14 @@ class DriveEmulator:
             if self.protocol == "mit":
                 late = self._motor_mode[i] and 0 < self.mit_can_timeout < t - self._cmd_at[i]
                 if late and self.tau_motor[i] != 0.0:
-                    self.tau_motor[i] = 0.0
                     self.timeouts += 1
+                    self.tau_motor[i] = 0.0
             elif self._state[i] is State.OPERATION_ENABLED:
                 deadline = self.nodes[i].sdo[RPDO1_COM][5].raw * 1e-3
-                if 0 < deadline < t - self._cmd_at[i]:
+                if 0 < deadline < t - self._cmd_at[i]:  # this drive raises it in operation enabled
+                    self.timeouts += 1
                     self._state[i] = State.FAULT
                     self.tau_motor[i] = 0.0
-                    self.timeouts += 1
                     if not self.silent:  # a drive cut off the bus faults all the same, unheard
                         self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
 

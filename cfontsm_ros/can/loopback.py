@@ -47,10 +47,14 @@ class VirtualArm:
             self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
                                        [10.0, 5.0], rate_hz, drive_timeout_ms=drive_timeout_ms)
         kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
-                  position_upper=[3.0, 3.0], feedback_timeout=0.05)
+                  position_upper=[3.0, 3.0], feedback_timeout=0.05, drive_timeout=drive_timeout_ms * 1e-3)
         kw.update(limits)
         self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
-        self.bridge.start()
+        try:
+            self.bridge.start()
+        except Exception:
+            self._shutdown()
+            raise
 
     def inject(self, msg: can.Message) -> None:
         """Put a frame on the bus from a third node (error frames, intruders)."""
@@ -59,6 +63,9 @@ class VirtualArm:
 
     def close(self) -> None:
         self.bridge.stop()
+        self._shutdown()
+
+    def _shutdown(self) -> None:
         self._stop.set()
         self._thread.join(2.0)
         for b in self.buses:

@@ -64,7 +64,8 @@ class BridgeNode(Node):
                 drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
                                       motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
             self.bridge = Bridge(drives, hw.joints, hw.transmission, command_timeout=command_timeout,
-                                 feedback_timeout=feedback_timeout, enable_timeout=enable_timeout, **limits)
+                                 feedback_timeout=feedback_timeout, enable_timeout=enable_timeout,
+                                 drive_timeout=hw.drive_timeout_ms * 1e-3, **limits)
             self.bridge.start()
         except Exception:
             self.bus.shutdown()
