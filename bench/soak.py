@@ -77,6 +77,8 @@ def main():
     p.add_argument("--pin", action="store_true", help="controller on the last CPU, the rest elsewhere")
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args()
+    if not 0 < 2 * args.window <= args.duration:
+        p.error(f"--window {args.window:g} s: the first and the last window need at most half of --duration")
     ros_env()
     procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin)
     rec = Recorder(record=False)
