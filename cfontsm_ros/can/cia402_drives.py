@@ -103,7 +103,8 @@ class Cia402Drives(Drives):
         per unit of 0x606C; ``torque_limit``: N m per motor, written to 0x6072 so the drive
         enforces it too; ``eds``: a vendor EDS file, or empty for :func:`object_dictionary`;
         ``drive_timeout_ms``: written to RPDO1's event timer 0x1400:05 (CiA 301 deadline
-        monitoring: the drive faults when no RPDO came for that long), 0 leaves it alone."""
+        monitoring: the drive signals EMCY 0x8250 when no RPDO came for that long, and reacts
+        as its fault reaction is set), 0 leaves it alone."""
         super().__init__(bus, node_ids)
         n = len(self.ids)
         self.rad_per_count = 2 * math.pi / np.asarray(counts_per_rev, float)
