@@ -21,7 +21,8 @@ from cfontsm_ros.demo import Recorder, ros_env, start_hardware, stop_node  # noq
 CFG = config_dir()
 PROTOCOLS = ("mit", "cia402")
 # behaviour, not timing: a websocket relay on 2 shared cores stalls frames for 200 ms at times
-SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0"]
+# (and for over 300 ms, three CiA 402 heartbeats of 100 ms: seen as "no heartbeat for 301 ms")
+SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0", "cia402.heartbeat_ms:=500"]
 DRIVE_SLACK = ["drive_timeout_ms:=2000"]  # the drives' own watchdog on the master
 
 
@@ -88,7 +89,8 @@ def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, pr
     wait_joint_states(rec)
     q = np.array(rec.decode()["joint_states"][-1][2])
     assert abs(q[0] + math.pi / 2) < 0.05, q           # hanging at rest, joint side
-    assert bus_diag(rec)["mode"] == "disabled"
+    d = bus_diag(rec)
+    assert d["mode"] == "disabled", d["cause"]
     ok, why = rec.enable(True, node="bridge")
     assert ok, why
     rec.plant.clear()
