@@ -51,7 +51,10 @@ class Bridge:
         if len(drives.ids) != n or len(transmission.ratio) != n:
             raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
-        self.drive_timeout = drive_timeout
+        # the longest cycle gap while running, and what a longer one means
+        self._late = (feedback_timeout, f"drives unwatched for over the feedback timeout ({feedback_timeout * 1e3:.0f} ms)")
+        if 0 < drive_timeout < feedback_timeout:
+            self._late = (drive_timeout, f"over the drives' own timeout ({drive_timeout * 1e3:.0f} ms), they removed torque")
         self.mode, self.cause = Mode.DISABLED, ""
         self.command_issue = "no command yet"   # why the last cycle sent zero (not a fault)
         self.zero_cycles = self.saturated_cycles = 0
@@ -137,13 +140,8 @@ class Bridge:
         # the bridge itself stalled while the drives could make torque: nobody watched them, and
         # past their own timeout they removed it (MIT motors may need enabling again)
         # (disabled, a stall is harmless; at start-up this machine has stalled 335 ms)
-        if self.mode is Mode.RUNNING:
-            if 0 < self.drive_timeout < self.feedback_timeout and self._gap > self.drive_timeout:
-                return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: over the drives' own "
-                        f"timeout ({self.drive_timeout * 1e3:.0f} ms), they removed torque")
-            if self._gap > self.feedback_timeout:
-                return (f"bridge cycle {self._gap * 1e3:.1f} ms after the last: drives unwatched for "
-                        f"over the feedback timeout ({self.feedback_timeout * 1e3:.0f} ms)")
+        if self.mode is Mode.RUNNING and self._gap > self._late[0]:
+            return f"bridge cycle {self._gap * 1e3:.1f} ms after the last: {self._late[1]}"
         j = self.jmap.joints
         for i, t in enumerate(d.received_at):
             age = now - max(t, self._started)

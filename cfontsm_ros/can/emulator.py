@@ -80,7 +80,8 @@ class DriveEmulator:
         self._queue: list = []            # (due, seq, arbitration id, data) of delayed replies
         self._seq = 0
         self.frames_in = self.frames_out = 0
-        self.mit_can_timeout = float(mit_can_timeout)   # s, 0: the motors keep the last command
+        # s per drive, 0: none; CiA 402: as the master writes 0x1400:05 (see _on_write)
+        self._deadline = [float(mit_can_timeout) if protocol == "mit" else 0.0] * n
         self._cmd_at = [0.0] * n          # now() of the newest command per drive
         self.timeouts = 0                 # times a drive's watchdog removed torque
         if protocol == "mit":
@@ -97,6 +98,7 @@ class DriveEmulator:
             for i, nid in enumerate(self.ids):
                 node = canopen.LocalNode(nid, object_dictionary(nid))
                 node._write_callbacks.remove(node.nmt.on_write)  # the emulator beats itself
+                node.add_write_callback(lambda index, subindex, od, data, i=i: self._on_write(i, index, subindex, data))
                 self.network.add_node(node)
                 node.sdo[cia402.RATED_TORQUE].raw = self.rated[i]
                 self.nodes.append(node)
@@ -216,20 +218,24 @@ class DriveEmulator:
 
     def _watchdogs(self, t: float) -> None:
         """Each drive's deadline on the master's commands (see the module docstring)."""
-        for i in range(len(self.ids)):
+        for i, deadline in enumerate(self._deadline):
+            if not 0 < deadline < t - self._cmd_at[i]:
+                continue
             if self.protocol == "mit":
-                late = self._motor_mode[i] and 0 < self.mit_can_timeout < t - self._cmd_at[i]
-                if late and self.tau_motor[i] != 0.0:
+                if self._motor_mode[i] and self.tau_motor[i] != 0.0:
                     self.timeouts += 1
                     self.tau_motor[i] = 0.0
-            elif self._state[i] is State.OPERATION_ENABLED:
-                deadline = self.nodes[i].sdo[RPDO1_COM][5].raw * 1e-3
-                if 0 < deadline < t - self._cmd_at[i]:  # this drive raises it in operation enabled
+            elif self._state[i] is State.OPERATION_ENABLED:  # this drive raises it only there
                     self.timeouts += 1
                     self._state[i] = State.FAULT
                     self.tau_motor[i] = 0.0
                     if not self.silent:  # a drive cut off the bus faults all the same, unheard
                         self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
+
+    def _on_write(self, i: int, index: int, subindex: int, data: bytes) -> None:
+        """An SDO write from the master: keep RPDO1's event timer (ms) as drive i's deadline."""
+        if (index, subindex) == (RPDO1_COM, 5):
+            self._deadline[i] = int.from_bytes(data, "little") * 1e-3
 
     # -- MIT --------------------------------------------------------------------------------------
     def _on_frame(self, msg: can.Message) -> None:
