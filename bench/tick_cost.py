@@ -56,11 +56,11 @@ def run(node, msg, ticks: int, sleep: float) -> dict:
         if sleep:
             time.sleep(sleep)
         msg.header.stamp = node.get_clock().now().to_msg()
-        node._latest = msg
+        node._latest, node._received = msg, pc()
         a = pc()
         now_ns = node.get_clock().now().nanoseconds
         b = pc()
-        stamp, q, dq, applied = node._measure(now_ns * 1e-9)
+        stamp, q, dq, applied = node._measure(now_ns * 1e-9, a)
         c = pc()
         q_d, dq_d, ddq_d = node._reference.sample(a - node._t_enable)
         d = pc()
@@ -86,7 +86,7 @@ def main():
     node = ControllerNode()
     msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])
     msg.header.stamp = node.get_clock().now().to_msg()
-    node._latest = msg
+    node._latest, node._received = msg, time.perf_counter()
     ok, why = node._enable()
     if not ok:
         raise SystemExit(why)

@@ -77,6 +77,14 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
     return q, dq, tau
 
 
+def check_tracking(joints, e: np.ndarray, limit: float) -> None:
+    """Following error: ValueError naming the joint when ``|e|`` (rad) exceeds ``limit`` on
+    any joint; ``limit`` 0 means none."""
+    if limit and not np.abs(e).max() <= limit:
+        j = int(np.argmax(np.abs(e)))
+        raise ValueError(f"tracking error {e[j]:+.3f} rad on {joints[j]} over tracking_error_limit {limit:g} rad")
+
+
 class LoopStats:
     """Rolling statistics of a periodic loop over the last ``window`` ticks (times in s):
     achieved rate, period p50/p99/max and p99 deviation from the nominal period, compute time

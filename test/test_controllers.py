@@ -38,7 +38,8 @@ def test_tracks_sinusoid_on_rigid_arm(kind):
 
 
 @pytest.mark.parametrize("name,value,words", [
-    ("lambda1", 1.0, "(0, 1)"), ("b1", 0.0, "(0, 1)"), ("gamma", 1.2, "(0, 1)"),
+    ("lambda1", 1.0, "[0.001, 0.999]"), ("lambda2", 1e-12, "[0.001, 0.999]"), ("b1", 0.0, "(0, 1)"),
+    ("gamma", 1.2, "(0, 1)"),
     ("mbar", -0.1, "(0, inf)"), ("k1", np.nan, "(0, inf)"), ("tde_cutoff_hz", -1.0, "[0, inf)"),
     ("a2", [1.0, 2.0, 3.0], "one per joint"), ("torque_limit", "big", "not a number"),
 ])
@@ -64,6 +65,48 @@ def test_rejected_set_changes_nothing():
     with pytest.raises(ParameterError, match="lambda2"):
         ctrl.set_gains({"k1": 50.0, "lambda2": 1.5})
     assert all(np.array_equal(before[k], ctrl.gains[k]) for k in before)
+
+
+def test_a_set_that_cannot_be_built_leaves_the_old_gains_in_force(monkeypatch):
+    ctrl = build("cfontsm")
+    feed(ctrl, 50)
+    before, coef = dict(ctrl.gains), ctrl._manifold._bank._coef
+
+    def fail(*args):
+        raise ValueError("exponential tail misses tol")
+    monkeypatch.setattr("cfontsm_ros.control.fractional._tail", fail)
+    with pytest.raises(ValueError, match="tail"):
+        ctrl.set_gains({"k1": 50.0, "lambda1": 0.5})
+    assert all(np.array_equal(before[k], ctrl.gains[k]) for k in before)
+    assert ctrl._manifold._bank._coef is coef and ctrl._manifold._bank.orders[0] == before["lambda1"][0]
+
+
+def test_one_value_applies_to_every_joint():
+    assert build("cfontsm", k1=[45.0]).gains["k1"].tolist() == [45.0, 45.0]
+
+
+@pytest.mark.parametrize("gain,live", [("b2", False), ("b1", False), ("k1", True), ("lambda1", True),
+                                       ("lambda2", True), ("a2", True), ("mbar", True)])
+def test_only_live_gains_leave_the_torque_as_implied(gain, live):
+    """A 20 % change at a 2 mrad error: live gains move the torque by hundredths of a N m, b
+    steps the fractional memory's input (it holds sig(e)^b of the old b) by over 1 N m."""
+    a, b = build("cfontsm", torque_limit=1e3), build("cfontsm", torque_limit=1e3)
+    settle = lambda k: [0.098 - 0.02 * np.exp(-k / 30), -0.1]  # e: 22 -> 2 mrad
+    feed(a, 300, q=settle)
+    feed(b, 300, q=settle)
+    assert {s.name: s for s in CONTROLLERS["cfontsm"].GAINS}[gain].live is live
+    b.set_gains({gain: b.gains[gain] * 0.8})
+    args = (300 * DT, settle(300), [0.1, -0.1], [0.0, 0.0], [0.0, 0.0])
+    jump = np.abs(b.update(*args) - a.update(*args)).max()
+    assert bool(jump < 0.2) == live, jump  # N m
+
+
+def test_overflow_faults_instead_of_being_clamped():
+    ctrl = build("cfontsm")
+    feed(ctrl, 3)
+    with pytest.raises(ControlError, match="non-finite torque"):
+        for k in range(3, 6):
+            ctrl.update(k * DT, [1e303, 0.0], [0.1, -0.1], [0.0, 0.0], [0.0, 0.0])
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -127,6 +127,22 @@ def test_parameter_sets_like_ros2_param_set(rec, nodes):
     assert not results[0].successful and "controller_type" in results[0].reason
 
 
+def test_running_refuses_a_b_change_and_faults_on_the_following_error(rec, nodes):
+    start_loop(rec, nodes)
+    results, _ = set_params(rec, {"cfontsm.b2": [0.5, 0.5]})
+    assert not results[0].successful and "'cfontsm.b2'" in results[0].reason, results[0].reason
+    results, _ = set_params(rec, {"tde_torque": "command"})
+    assert results[0].successful, results[0].reason
+    rec.spin_for(0.5)
+    assert diag(rec)["mode"] == "running"
+    results, _ = set_params(rec, {"tracking_error_limit": 1e-5})
+    assert results[0].successful, results[0].reason
+    wait_for(rec, lambda: diag(rec)["mode"] == "fault", 5.0, "fault")
+    assert "tracking error" in diag(rec)["cause"]
+    results, values = set_params(rec, {"cfontsm.b2": [0.5, 0.5]})  # not running: taken
+    assert results[0].successful and values[0] == [0.5, 0.5], results[0].reason
+
+
 def test_bad_parameter_file_refuses_to_start(tmp_path):
     import subprocess
     import sys
@@ -145,6 +161,9 @@ def test_bad_parameter_file_refuses_to_start(tmp_path):
     p = start_node("controller", [f])
     out, _ = p.communicate(timeout=60)
     assert p.returncode != 0 and "rate_hz" in out, out
+    p = subprocess.run(cmd + ["--ros-args", "--params-file", str(tmp_path / "missing.yaml")],
+                       env=ros_env(), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1 and "cannot start" in p.stderr and "Traceback" not in p.stderr, p.stderr
 
 
 def test_enable_disable_and_clean_shutdown(rec, nodes):

@@ -72,3 +72,13 @@ def test_loop_stats():
     assert out["period_max_ms"] == pytest.approx(1.5)
     assert out["compute_p99_us"] == pytest.approx(20.0)
     assert out["latency_p50_ms"] == pytest.approx(0.5)
+
+
+def test_following_error_names_the_joint():
+    from cfontsm_ros.supervisor import check_tracking
+    check_tracking(["joint1", "joint2"], np.array([0.1, -0.2]), 0.2)
+    check_tracking(["joint1", "joint2"], np.array([5.0, -5.0]), 0.0)  # 0: no limit
+    with pytest.raises(ValueError, match=r"tracking error -0.201 rad on joint2 over tracking_error_limit 0.2"):
+        check_tracking(["joint1", "joint2"], np.array([0.1, -0.201]), 0.2)
+    with pytest.raises(ValueError, match="joint1"):
+        check_tracking(["joint1", "joint2"], np.array([np.nan, 0.0]), 0.2)

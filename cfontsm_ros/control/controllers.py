@@ -34,7 +34,7 @@ import numpy as np
 
 from .differentiator import Differentiator
 from .errors import NonFiniteInputError, NumericalFault
-from .gains import GainSpec, fraction, non_negative, positive, validate
+from .gains import GainSpec, exponent, fraction, non_negative, order, positive, validate
 from .manifold import Manifold
 from .reaching_law import reaching_term
 from .tde import TimeDelayEstimator
@@ -92,11 +92,18 @@ class Controller:
     def set_gains(self, values: Mapping) -> None:
         """Change some or all gains; the merged set is validated whole, then applied at once.
 
-        State is kept (see each controller); the torque changes only as the new gains imply.
+        State is kept (see each controller); the torque changes only as the new gains imply,
+        except for gains that are not ``live`` (:class:`GainSpec`): change those, then
+        :meth:`reset`. A set that cannot be applied raises and leaves the old gains in force.
         """
-        self.gains = validate(self.GAINS, {**self.gains, **values}, self.n)
-        self._neg_limit = -self.gains["torque_limit"]
-        self._apply_gains()
+        gains = validate(self.GAINS, {**self.gains, **values}, self.n)
+        old, self.gains = self.gains, gains
+        try:
+            self._apply_gains()
+        except ValueError:
+            self.gains = old
+            raise
+        self._neg_limit = -gains["torque_limit"]
 
     def reset(self) -> None:
         """Forget all history: derivatives, estimates, fractional memories, integrators."""
@@ -122,9 +129,9 @@ class Controller:
         e = q_d - q
         de = dq_d - (self._diff.dq if dq is None else v[4])
         raw = self._law(e, de, ddq_d, accepted)
-        tau = np.minimum(np.maximum(raw, self._neg_limit), self.gains["torque_limit"])
-        if not math.isfinite(tau.sum()):
+        if not math.isfinite(raw.sum()):  # before the clamp, which would make +-inf finite
             raise NumericalFault(f"{self.name}: non-finite torque {raw.tolist()}; reset() needed")
+        tau = np.minimum(np.maximum(raw, self._neg_limit), self.gains["torque_limit"])
         self.saturated = raw != tau
         self.signals["e"], self.signals["de"] = e, de
         self._tau = tau
@@ -207,12 +214,12 @@ class CFONTSM(_SlidingModeTDC):
     name = "cfontsm"
     GAINS = (
         MBAR,
-        positive("a1", "", "gain of the fractional-derivative term"),
-        fraction("lambda1", "order l1 of the fractional derivative"),
-        fraction("b1", "exponent of the derivative term"),
-        positive("a2", "", "gain of the fractional-integral term"),
-        fraction("lambda2", "l2: the integral has order 1 - l2"),
-        fraction("b2", "exponent of the integral term"),
+        positive("a1", "rad^(1-b1) s^(l1-1)", "gain of the fractional-derivative term"),
+        order("lambda1", "order l1 of the fractional derivative"),
+        exponent("b1", "exponent of the derivative term"),
+        positive("a2", "rad^(1-b2) s^(l2-2)", "gain of the fractional-integral term"),
+        order("lambda2", "l2: the integral has order 1 - l2"),
+        exponent("b2", "exponent of the integral term"),
         *REACHING, TDE_CUTOFF, TORQUE_LIMIT,
     )
 
@@ -224,9 +231,9 @@ class CFONTSM(_SlidingModeTDC):
 
 _ONE_TERM = (
     MBAR,
-    positive("a", "", "gain of the fractional term"),
-    fraction("lambda", "fractional order parameter l"),
-    fraction("b", "exponent of the fractional term"),
+    positive("a", "rad^(1-b) s^(l-1) (derivative), s^(l-2) (integral)", "gain of the fractional term"),
+    order("lambda", "fractional order parameter l"),
+    exponent("b", "exponent of the fractional term"),
     *REACHING, TDE_CUTOFF, TORQUE_LIMIT,
 )
 

@@ -133,7 +133,6 @@ class GrunwaldLetnikov:
         for a in orders:
             if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
                 raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
-        self.orders = orders
         nw = self.window
         coef = np.zeros((self.n, 2, self._state.shape[1]))
         for i, a in enumerate(orders):
@@ -151,7 +150,7 @@ class GrunwaldLetnikov:
             coef[i, 1, nw + 1:] = cw * (r - 1.0)
             coef[i, 0] *= scale[i] * self.dt ** -a
             coef[i, 1] *= scale[i] * self.dt ** (-a - 1.0)
-        self._coef = coef
+        self.orders, self._coef = orders, coef  # only once every order's tail is built
 
     def reset(self) -> None:
         """Forget the history (the signal is taken as zero before the next sample)."""

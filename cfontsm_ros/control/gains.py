@@ -17,7 +17,11 @@ from .errors import ParameterError
 
 @dataclass(frozen=True)
 class GainSpec:
-    """One per-joint gain: ``low < value < high`` (open ends) or ``<=`` (closed ends)."""
+    """One per-joint gain: ``low < value < high`` (open ends) or ``<=`` (closed ends).
+
+    ``live`` False: a change steps the law's output however small the error (the state holds
+    signals made with the old value), so it is applied only while the law is not running.
+    """
 
     name: str
     low: float
@@ -26,6 +30,7 @@ class GainSpec:
     doc: str
     low_closed: bool = False
     high_closed: bool = False
+    live: bool = True
 
     def allowed(self) -> str:
         lo = f"[{self.low:g}" if self.low_closed else f"({self.low:g}"
@@ -46,8 +51,18 @@ def non_negative(name, unit, doc):
     return GainSpec(name, 0.0, np.inf, unit, doc, low_closed=True)
 
 
-def fraction(name, doc):
-    return GainSpec(name, 0.0, 1.0, "", doc)
+def fraction(name, doc, unit=""):
+    return GainSpec(name, 0.0, 1.0, unit, doc)
+
+
+def order(name, doc):
+    """A fractional order in [0.001, 0.999]: the operator's tail is checked to hold there."""
+    return GainSpec(name, 1e-3, 1.0 - 1e-3, "", doc, low_closed=True, high_closed=True)
+
+
+def exponent(name, doc):
+    """The exponent b of ``sig(e)^b`` in a fractional memory: not live (see GainSpec)."""
+    return GainSpec(name, 0.0, 1.0, "", doc, live=False)
 
 
 def validate(specs: tuple[GainSpec, ...], values: Mapping, n_joints: int) -> dict[str, np.ndarray]:
@@ -68,8 +83,8 @@ def validate(specs: tuple[GainSpec, ...], values: Mapping, n_joints: int) -> dic
             v = np.array(raw, dtype=float)
         except (TypeError, ValueError):
             raise ParameterError(spec.name, raw, f"not a number; {spec.allowed()}") from None
-        if v.ndim == 0:
-            v = np.full(n_joints, float(v))
+        if v.ndim == 0 or v.shape == (1,):
+            v = np.full(n_joints, float(v.item()))
         if v.shape != (n_joints,):
             raise ParameterError(spec.name, raw, f"needs 1 or {n_joints} values (one per joint)")
         bad = ~spec.contains(v)

@@ -141,9 +141,14 @@ def run(node_factory, args=None) -> int:
     The signal handler only sets a flag that the loop reads between two ``spin_once``: an
     exception raised from it could land inside rclpy's message conversion and come out as
     some other error (seen: a RuntimeError from pybind11, exit 1).
-    A node that cannot start (bad parameters) exits 1 with the reason on stderr.
+    A node that cannot start (bad parameters or parameter file) exits 1 with the reason on stderr.
     ``node_factory`` may return a list of nodes to spin in one process; they stop last first."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    name = getattr(node_factory, "__name__", "node")
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:  # e.g. a --params-file that is missing or not YAML
+        print(f"{name}: cannot start: {exc}", file=sys.stderr)
+        return 1
 
     stopping = []
 
@@ -155,7 +160,7 @@ def run(node_factory, args=None) -> int:
     try:
         made = node_factory()
     except Exception as exc:  # parameter errors end up here: say which, exit non-zero
-        print(f"{getattr(node_factory, '__name__', 'node')}: cannot start: {exc}", file=sys.stderr)
+        print(f"{name}: cannot start: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         return 1
     nodes = made if isinstance(made, list) else [made]

@@ -26,12 +26,13 @@ from trajectory_msgs.msg import JointTrajectory
 from ..config import controller_gains
 from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
-from ..supervisor import JointMap, LoopStats, Mode, check_state
+from ..supervisor import JointMap, LoopStats, Mode, check_state, check_tracking
 from ..trajectory import BlendIn, Sinusoids, Spline
 from .common import STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
 from .recorder import start_recording
 
 SIGNALS = ("e", "s", "N_hat")
+TDE_TORQUE = ("effort", "command")
 
 
 def _stamp(msg) -> float:
@@ -54,6 +55,11 @@ class ControllerNode(Node):
         self.n = len(self.joints)
         self.rate_hz = p("rate_hz", 1000.0, descriptor("control rate, Hz", 10.0, 5000.0, read_only=True)).value
         p("state_timeout", 0.02, descriptor("oldest usable joint state, s", 0.001, 1.0))
+        p("tracking_error_limit", 0.25, descriptor(
+            "largest |q_d - q| on any joint while running (following error), rad; 0 = none", 0.0, 10.0))
+        p("tde_torque", "effort", descriptor(
+            "torque the TDE takes as applied: effort (the joint state's, when it has one) or command "
+            "(this node's own clamped output)", constraints=f"one of {list(TDE_TORQUE)}"))
         declare_loop_parameters(self)
         p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))
         p("reference.amplitude", [0.5, 0.4][: self.n], descriptor("built-in reference amplitude, rad"))
@@ -72,13 +78,14 @@ class ControllerNode(Node):
         self._kind = self.get_parameter("controller_type").value
         self._ctrl = make_controller(self._kind, self._gains(self._kind, self._values()), self.n,
                                      1.0 / self.rate_hz)
-        self._timeout = self.get_parameter("state_timeout").value
+        self._apply_loop_settings(self._values())
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
 
         self._jmap = JointMap(self.joints)
         self._latest: JointState | None = None
         self._last_stamp: float | None = None
+        self._received = -math.inf  # perf_counter() when the newest joint state arrived
         self._mode, self._cause = Mode.DISABLED, ""
         self._reference = None
         self._t_enable = 0.0
@@ -133,14 +140,34 @@ class ControllerNode(Node):
                 raise ValueError(f"parameter '{key}' = {list(values[key])}: needs {self.n} finite values")
         if not values["state_timeout"] > 0:
             raise ValueError(f"parameter 'state_timeout' = {values['state_timeout']}: must be > 0 s")
+        if values["tde_torque"] not in TDE_TORQUE:
+            raise ValueError(f"parameter 'tde_torque' = {values['tde_torque']!r}: one of {list(TDE_TORQUE)}")
+
+    def _check_law(self, changed: set, values: dict) -> None:
+        """Raise ValueError if the law the set would run cannot be built, or if the set
+        changes a gain that is not live (GainSpec.live) while the law runs."""
+        kind = values["controller_type"]
+        if "controller_type" not in changed and not any(n.startswith(kind + ".") for n in changed):
+            return
+        try:
+            trial = make_controller(kind, self._gains(kind, values), self.n, 1.0 / self.rate_hz)
+        except ValueError as exc:  # e.g. an operator that cannot be built for these orders
+            raise ValueError(f"{kind} gains: {exc}") from None
+        if self._mode == Mode.RUNNING and kind == self._kind:
+            for spec in trial.GAINS:
+                if not spec.live and not np.array_equal(trial.gains[spec.name], self._ctrl.gains[spec.name]):
+                    raise ValueError(f"parameter '{kind}.{spec.name}': changing it while running steps the "
+                                     "torque (the fractional memory holds sig(e)^b of the old value); "
+                                     "disable, set, enable")
 
     def _on_set(self, params) -> SetParametersResult:
         values = self._values(params)
+        changed = {prm.name for prm in params}
         try:
             self._check_all(values)
+            self._check_law(changed, values)
         except ValueError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        changed = {prm.name for prm in params}
         if "controller_type" in changed and values["controller_type"] != self._kind and self._mode == Mode.RUNNING:
             return SetParametersResult(successful=False,
                                        reason="controller_type: disable the controller before switching")
@@ -149,34 +176,45 @@ class ControllerNode(Node):
     def _after_set(self, params) -> None:
         """Apply an accepted set at once (callbacks never run inside a tick)."""
         values = self._values()
-        self._timeout = values["state_timeout"]
+        self._apply_loop_settings(values)
         if values["controller_type"] != self._kind:
             self._kind = values["controller_type"]
             self._ctrl = make_controller(self._kind, self._gains(self._kind, values), self.n, 1.0 / self.rate_hz)
         elif any(prm.name.startswith(self._kind + ".") for prm in params):
             self._ctrl.set_gains(self._gains(self._kind, values))
 
+    def _apply_loop_settings(self, values: dict) -> None:
+        self._timeout = values["state_timeout"]
+        self._error_limit = values["tracking_error_limit"]
+        self._use_effort = values["tde_torque"] == "effort"
+
     # Inputs -----------------------------------------------------------------------------
     def _on_state(self, msg: JointState) -> None:
-        self._latest = msg
+        self._latest, self._received = msg, time.perf_counter()
         if self._autostart and self._mode == Mode.DISABLED:
             self._autostart = not self._enable()[0]
 
-    def _measure(self, now: float):
-        """The newest joint state, checked, at ROS time ``now`` (s)."""
+    def _measure(self, now: float, steady: float):
+        """The newest joint state, checked, at ROS time ``now`` and ``perf_counter()`` time
+        ``steady`` (s). Its effort is returned (and checked) only if the TDE takes it."""
         msg = self._latest
         if msg is None:
             raise ValueError("no joint_states received")
         stamp = _stamp(msg)
         self._age = now - stamp
         q, dq, effort = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, now,
-                                    self._timeout, self._last_stamp, msg.effort)
+                                    self._timeout, self._last_stamp, msg.effort if self._use_effort else ())
+        silent = steady - self._received  # stamps alone miss a frozen ROS clock (use_sim_time)
+        if silent > self._timeout:
+            raise ValueError(f"no joint_states received for {silent * 1e3:.1f} ms (limit "
+                             f"{self._timeout * 1e3:.0f} ms), though stamped {self._age * 1e3:.1f} ms ago")
         self._last_stamp = stamp
         return stamp, q, dq, effort
 
     def _enable(self) -> tuple[bool, str]:
+        self._last_stamp = None  # a restarted publisher's stamps may start earlier
         try:
-            q = self._measure(self.get_clock().now().nanoseconds * 1e-9)[1]
+            q = self._measure(self.get_clock().now().nanoseconds * 1e-9, time.perf_counter())[1]
         except ValueError as exc:
             return False, f"not enabled: {exc}"
         values = self._values()
@@ -227,22 +265,23 @@ class ControllerNode(Node):
         ctrl = self._ctrl
         if self._mode == Mode.RUNNING:
             try:
-                # effort = torque the plant applied at the sample: TDE's tau(t - L)
-                stamp, q, dq, applied = self._measure(now_ns * 1e-9)
+                # applied: the torque the drives report for the sample, TDE's tau(t - L) (None: our own)
+                stamp, q, dq, applied = self._measure(now_ns * 1e-9, start)
                 t = start - self._t_enable
                 q_d, dq_d, ddq_d = self._reference.sample(t)
                 # The law's memories count periods: after a late tick, advance them over the
                 # periods that passed (inputs held, up to 5), so controller time stays wall time.
-                due = int(t * self.rate_hz) - self._periods
+                due = int(t * self.rate_hz) + 1 - self._periods  # ticks due by now, this one included
                 steps = min(max(due, 1), 5)
                 for _ in range(steps - 1):
                     ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 self._updates += steps
                 tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
+                sig = ctrl.signals
+                check_tracking(self.joints, sig["e"], self._error_limit)
                 self._saturated_ticks += bool(ctrl.saturated.any())
                 self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
-                sig = ctrl.signals
                 self._state.data = np.concatenate([sig.get(k, self._zero) for k in SIGNALS]).tolist()
                 latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
@@ -274,12 +313,13 @@ class ControllerNode(Node):
         publish_diagnostics(self, self._pub_diag, [status(self, "loop", level, message, values)])
 
     def safe_stop(self) -> None:
-        """Last words: a zero-torque command."""
+        """Last words: zero-torque commands, five in 50 ms (a subscriber may be best-effort)."""
         self._mode = Mode.DISABLED
-        self._cmd.header.stamp = self.get_clock().now().to_msg()
         self._cmd.effort = self._zero
-        self._pub_cmd.publish(self._cmd)
-        time.sleep(0.05)  # let it leave before the context goes
+        for _ in range(5):
+            self._cmd.header.stamp = self.get_clock().now().to_msg()
+            self._pub_cmd.publish(self._cmd)
+            time.sleep(0.01)  # the last one leaves before the context goes
 
 
 def main(args=None) -> int:

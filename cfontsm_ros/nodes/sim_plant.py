@@ -64,6 +64,7 @@ class SimPlantNode(Node):
         self._commanders = 0
         self._reset()
 
+        self.add_post_set_parameters_callback(self._after_set)
         self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -74,6 +75,9 @@ class SimPlantNode(Node):
         start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
         self.create_timer(0.1, self._count_commanders, clock=STEADY)
         self.get_logger().info(f"reference arm on {self.joints} at {self.rate_hz:g} Hz")
+
+    def _after_set(self, params) -> None:
+        self.timeout = self.get_parameter("command_timeout").value  # the only one not read-only
 
     def _reset(self) -> None:
         self.plant.reset(self.q0)
@@ -147,7 +151,7 @@ class SimPlantNode(Node):
     def _diagnostics(self) -> None:
         s = self._stats.summary()
         level = "warn" if self._cause else "ok"
-        values = dict(target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" for k, v in s.items()},
+        values = dict(target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" if isinstance(v, float) else v for k, v in s.items()},
                       plant_steps=self._steps, steps_dropped=self._dropped, zero_torque_ticks=self._zero_ticks,
                       command=self._cause or "fresh",
                       saturated=bool(np.any(np.abs(self._applied) >= self.actuator.limit)))
