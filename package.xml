@@ -27,8 +27,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-can</exec_depend>
-  <exec_depend>python3-canopen</exec_depend>
-  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>canopen-pip</exec_depend>
+  <!-- rosbags and python-can-remote have no rosdep key: pip installs them (see the README) -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

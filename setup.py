@@ -30,11 +30,10 @@ setup(
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
     ],
     install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
-                      "python-can>=4.3", "canopen>=2.3", "rosbags>=0.10"],
+                      "python-can>=4.3", "python-can-remote>=0.3", "canopen>=2.3", "rosbags>=0.10"],
     extras_require={
         "ros": ROS,
-        "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py",
-                 "python-can-remote>=0.3"],
+        "test": ["pytest>=7", "hypothesis>=6", "colcon-core", "colcon-ros", "colcon-python-setup-py"],
     },
     zip_safe=True,
     entry_points={"console_scripts": [

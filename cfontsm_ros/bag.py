@@ -31,5 +31,5 @@ def plot_bag(path, out_dir="plots") -> list:
     from .demo import analyse, plot_analysis
     res = analyse(read_bag(path), t_from=0.0)
     print(f"{Path(path).name}: RMSE per joint {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]} over "
-          f"{res['samples']} reference samples")
+          f"{res['samples']} reference samples (the whole record: the demo's own figure leaves out its start)")
     return plot_analysis(res, out_dir, f"run record {Path(path).name}")

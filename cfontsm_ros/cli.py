@@ -1,4 +1,4 @@
-"""``cfontsm``: the package's command line (offline tools; no ROS needed).
+"""``cfontsm``: the package's command line (``demo`` runs ROS 2 nodes; the rest is offline).
 
     cfontsm demo [--duration 20] [--json F] [--emulate mit|cia402] [--record DIR]
     cfontsm plot BAG [--out DIR]
@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+import signal
 import sys
 from pathlib import Path
 
@@ -127,11 +128,19 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     args.argv = argv
+    signal.signal(signal.SIGTERM, _interrupt)  # as Ctrl-C: the demo stops its nodes first
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        print(f"cfontsm {args.command}: interrupted", file=sys.stderr)
+        return 130
     except (ControlError, ValueError, KeyError, OSError, RuntimeError) as exc:
         print(f"cfontsm {args.command}: error: {exc}", file=sys.stderr)
         return 2
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -77,7 +77,9 @@ def table(name: str, entry: dict) -> str:
              f"{'controller':<18} {'RMSE q1':>8} {'RMSE q2':>8} {'max|e|':>8} {'ITAE':>8}"
              f" {'RMS tau':>8} {'chatter':>8} {'sat s':>6}",
              f"{'':<18} {'mrad':>8} {'mrad':>8} {'mrad':>8} {'mrad s2':>8} {'N m':>8}"
-             f" {'N m':>8} {'':>6}"]
+             f" {'N m':>8} {'':>6}",
+             "(max|e|, RMS tau, chatter: the larger joint; ITAE, sat s: both joints summed; "
+             "* lowest mean RMSE)"]
     best = min((np.mean(m["rmse"]) for m in entry["controllers"].values() if not m["diverged"]),
                default=np.nan)
     for kind, m in entry["controllers"].items():

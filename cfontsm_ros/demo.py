@@ -101,12 +101,13 @@ class Recorder:
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
         from sensor_msgs.msg import JointState
         from std_srvs.srv import SetBool
 
         from .nodes.common import STREAM_SUB
 
-        rclpy.init()
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C: KeyboardInterrupt, nodes stopped
         self.rclpy = rclpy
         self.node = Node("cfontsm_demo")
         self.data = {"joint_states": [], "motor_torque_cmd": [], "reference": []}
@@ -305,7 +306,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
           f"{[f'{1e3 * x:.3f} mrad' for x in res['max_abs_error']]} (after the first {min(duration / 2, 5.0):g} s)")
     print(f"motor_torque_cmd {res['command_rate_hz']:.1f} Hz, joint_states {res['joint_state_rate_hz']:.1f} Hz;"
           f" controller: {diag.get('rate_hz', '?')} Hz, period p99 {diag.get('period_p99_ms', '?')} ms,"
-          f" compute p99 {diag.get('compute_p99_us', '?')} µs, overruns {diag.get('overruns', '?')},"
+          f" compute p99 {diag.get('compute_p99_us', '?')} µs, overruns (ticks over a period) {diag.get('overruns', '?')},"
           f" mode {diag.get('mode', '?')}; exit codes {codes}")
     if plot_dir:
         title = f"controller + bridge + {emulate} drive emulator" if emulate else "controller + sim_plant"

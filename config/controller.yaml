@@ -7,6 +7,8 @@ controller:
     joints: [joint1, joint2]     # matched by name in joint_states
     rate_hz: 1000.0              # steady wall timer
     state_timeout: 0.02          # s; an older joint state is a fault (zero torque)
+    tracking_error_limit: 0.25   # rad; |q_d - q| over it is a fault (following error), 0 = none
+    tde_torque: effort           # effort (the joint state's) | command (this node's own output)
     autostart: false             # else call ~/enable
     reference:                   # built-in reference, blended in from the pose at enable
       amplitude: [0.5, 0.4]      # rad

@@ -29,9 +29,13 @@ def test_runtime_dependencies_declared_in_both_places():
     setup = (ROOT / "setup.py").read_text()
     rosdep_to_pip = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-yaml": "PyYAML",
                      "python3-matplotlib": "matplotlib", "python3-can": "python-can",
-                     "python3-canopen": "canopen", "python3-rosbags-pip": "rosbags"}
+                     "canopen-pip": "canopen"}  # keys of rosdistro's rosdep/python.yaml
     for rosdep, pip_name in rosdep_to_pip.items():
         assert rosdep in exec_deps and f'"{pip_name}' in setup
+    readme = (ROOT / "README.md").read_text()
+    for pip_name in ("rosbags", "python-can-remote"):  # no rosdep key: named in package.xml, pip-installed
+        assert f'"{pip_name}' in setup and pip_name in (ROOT / "package.xml").read_text()
+        assert "pip install rosbags python-can-remote" in readme
 
 
 def test_control_core_imports_no_ros():
