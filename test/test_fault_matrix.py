@@ -65,7 +65,8 @@ class FakeArm:
 
     def run_enabled(self, nodes):
         """A controller (state_timeout 0.5 s: a Python publisher) enabled on good states."""
-        nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.5"])
+        # a publisher that never moves: no following error to judge
+        nodes("controller", [CFG / "controller.yaml"], ["state_timeout:=0.5", "tracking_error_limit:=0.0"])
         clear(self.rec)
         end, ok = time.monotonic() + 20, False
         while time.monotonic() < end and not ok:

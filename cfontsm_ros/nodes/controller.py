@@ -244,10 +244,14 @@ class ControllerNode(Node):
         try:
             idx = JointMap(self.joints).index(msg.joint_names)
             t_now = time.perf_counter() - self._t_enable
-            times = [t_now + p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
+            rel = [p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
+            if not rel or rel[0] <= 0.0 or any(b <= a for a, b in zip(rel, rel[1:])):
+                raise ValueError(f"time_from_start must be > 0 s and increasing, got {rel} (the "
+                                 "spline starts from the reference now)")
             pos = np.array([np.asarray(p.positions, float)[idx] for p in msg.points])
-            if not (len(times) and np.isfinite(pos).all()):
-                raise ValueError("needs at least one point with finite positions")
+            if not np.isfinite(pos).all():
+                raise ValueError("needs finite positions")
+            times = [t_now + r for r in rel]
             q, dq, ddq = self._reference.sample(t_now)
             self._reference = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
         except (ValueError, IndexError) as exc:
