@@ -195,6 +195,12 @@ class Bridge:
         self.mode, self.cause = Mode.DISABLED, ""
         return True, f"cleared: {cause}; call enable to run"
 
+    def send_zero(self) -> None:
+        """Zero torque and the drives towards disabled, without polling or checking: what the
+        node sends when a cycle raised (a fault is latched by the caller)."""
+        self.last_torque = np.zeros(len(self.jmap.joints))
+        self.drives.send(self.last_torque, enable=False)
+
     def stop(self) -> None:
         """Zero torque and leave the enabled state (at shutdown); the caller closes the bus."""
         self.mode = Mode.DISABLED

@@ -330,3 +330,18 @@ def test_a_late_bridge_cycle_is_named_as_such(rig):
     time.sleep(0.15)
     r.run(0.01, tau=[0.5, 0.0])
     _assert_safe(r, "over the drives' own timeout (100 ms)", answering=True)
+
+
+def test_cia402_malformed_emcy_faults_and_a_malformed_heartbeat_is_dropped(rig):
+    """canopen unpacks EMCY and heartbeat frames without a length check: a short one used to
+    raise out of the cycle. Now a short EMCY is a fault naming it (the drive's error cannot be
+    read), an empty heartbeat is counted, described and dropped."""
+    r = rig("cia402")
+    r.enable()
+    r.inject(can.Message(arbitration_id=0x700 + 3, data=b"", is_extended_id=False))
+    r.run(0.1, tau=[0.5, 0.0])
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause
+    assert "0x703 [0]" in r.drives.last_unexpected and "heartbeat has 1 data byte" in r.drives.last_unexpected
+    r.inject(can.Message(arbitration_id=0x080 + 7, data=bytes([0x10, 0x23, 0x03]), is_extended_id=False))
+    r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7: malformed EMCY 0x087 with 3 data bytes [10 23 03]")

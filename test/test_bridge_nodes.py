@@ -7,7 +7,9 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
+import uuid
 
 import numpy as np
 import pytest
@@ -187,3 +189,103 @@ def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
                               *extra], env=env, capture_output=True, text=True, timeout=60)
         assert out.returncode == 1, out
         assert expect in out.stderr, out.stderr
+
+
+# -- the bridge node in this process, on a virtual bus: what it does inside its start-up and cycle
+
+class InProcess:
+    """A BridgeNode in this process (an rclpy context of its own, never spun: the test calls
+    its cycle) and emulated drives in a thread, on a python-can virtual bus."""
+
+    def __init__(self, protocol, **params):
+        import can
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.parameter import Parameter
+
+        from cfontsm_ros.can.emulator import DriveEmulator
+        from cfontsm_ros.can.transmission import Transmission
+        from cfontsm_ros.plant import reference_arm
+        self.ctx = Context()
+        rclpy.init(context=self.ctx)
+        channel = uuid.uuid4().hex
+        self.emu_bus = can.Bus(interface="virtual", channel=channel)
+        self.emu = DriveEmulator(self.emu_bus, protocol, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
+                                 reference_arm(), rated_torque_mnm=[2000, 2000], mit_can_timeout=0.1)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
+        self._thread.start()
+        params = {"protocol": protocol, "can.interface": "virtual", "can.channel": channel,
+                  "torque_limit": [2.0, 2.0], "feedback_timeout": 0.5, "command_timeout": 0.5, **params}
+        self.overrides = [Parameter(k, value=v) for k, v in params.items()]
+        self.node = None
+
+    def start(self):
+        from cfontsm_ros.nodes.bridge import BridgeNode
+        self.node = BridgeNode(context=self.ctx, parameter_overrides=self.overrides)
+        return self.node
+
+    def run(self, seconds, tau=None):
+        from sensor_msgs.msg import JointState
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            if tau is not None:
+                m = JointState(name=["joint1", "joint2"], effort=[float(x) for x in tau])
+                m.header.stamp = self.node.get_clock().now().to_msg()
+                self.node._on_cmd(m)
+            self.node._cycle()
+            time.sleep(0.001)
+
+    def enable(self):
+        from std_srvs.srv import SetBool
+        self.run(0.1)
+        r = self.node._on_enable(SetBool.Request(data=True), SetBool.Response())
+        assert r.success, r.message
+        self.run(0.3, tau=[0.5, 0.5])
+        assert all(self.node.drives.enabled()), [self.node.drives.state(i) for i in range(2)]
+
+    def close(self):
+        if self.node is not None:
+            self.node.safe_stop()
+            self.node.destroy_node()
+        self._stop.set()
+        self._thread.join(2.0)
+        self.emu_bus.shutdown()
+        self.ctx.try_shutdown()
+
+
+@pytest.fixture
+def in_process():
+    made = []
+
+    def make(protocol, **params):
+        made.append(InProcess(protocol, **params))
+        return made[-1]
+
+    yield make
+    for m in made:
+        m.close()
+
+
+def _drives_off(emu):
+    return not any(emu._motor_mode) if emu.protocol == "mit" else all(s.value == "switch on disabled" for s in emu._state)
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_an_exception_in_the_cycle_faults_and_the_drives_get_zero(in_process, protocol):
+    """Whatever raises inside the cycle (here the drivers' poll, every cycle) latches a fault
+    naming it, and the node goes on sending zero torque and disabling the drives."""
+    a = in_process(protocol)
+    node = a.start()
+    a.enable()
+    assert np.abs(a.emu.tau_motor).min() > 0.1, a.emu.tau_motor
+
+    def broken(now):
+        raise RuntimeError("a bug in poll")
+
+    node.drives.poll = broken
+    a.run(0.3, tau=[0.5, 0.5])
+    b = node.bridge
+    assert b.mode.value == "fault" and b.cause == "internal error: RuntimeError('a bug in poll')", b.cause
+    assert node.internal_errors > 10 and not b.last_torque.any()
+    assert _drives_off(a.emu) and not a.emu.tau_motor.any(), a.emu.tau_motor

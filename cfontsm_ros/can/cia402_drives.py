@@ -39,6 +39,7 @@ SYNC_ID = 0x080
 RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadline), ms
 EMCY_RPDO_TIMEOUT = 0x8250
 NMT_OPERATIONAL = 5
+EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
 
 
 def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
@@ -117,8 +118,9 @@ class Cia402Drives(Drives):
         self.rated_mnm = [0] * n
         self.network = canopen.Network(bus)
         self.nodes = []
-        self._index = {}
-        self._known: set[int] = set()   # COB-IDs the cycle expects: TPDOs, EMCY, heartbeat
+        self._index = {}                   # TPDO COB-ID -> drive
+        self._emcy = {}                    # EMCY COB-ID -> drive
+        self._expect = {}                  # COB-ID the cycle expects -> (what, data bytes)
         self._status = [None] * n          # newest statusword, None before the first TPDO1
         self._cw = [cia402.DISABLE_VOLTAGE] * n
         self._resetting = [False] * n
@@ -151,7 +153,9 @@ class Cia402Drives(Drives):
             self.nodes[i].nmt.add_heartbeat_callback(lambda state, i=i: self._on_heartbeat(i, state))
             self.nodes[i].emcy.add_callback(lambda e, i=i: self._on_emcy(i, e))
             self._index[0x180 + nid] = self._index[0x280 + nid] = i
-            self._known |= {0x180 + nid, 0x280 + nid, 0x080 + nid, 0x700 + nid}
+            self._emcy[0x080 + nid] = i
+            self._expect.update({0x180 + nid: ("TPDO1", TPDO1.size), 0x280 + nid: ("TPDO2", TPDO2.size),
+                                 0x080 + nid: ("EMCY", EMCY_SIZE), 0x700 + nid: ("a heartbeat", 1)})
         self._nmt_start_sent = time.time()  # heartbeats sent before it still say pre-operational
         for node in self.nodes:
             node.nmt.state = "OPERATIONAL"
@@ -215,24 +219,30 @@ class Cia402Drives(Drives):
                 self.faults[i] = f"drive {self.ids[i]}: statusword 0x{sw:04X} is no CiA 402 state"
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
-        if msg.arbitration_id not in self._known:
-            self.unexpected_frames += 1
-            return
-        self.network.notify(msg.arbitration_id, msg.data, msg.timestamp)
+        """Hand an expected frame of the right length to ``canopen`` (which unpacks EMCY and
+        heartbeat without checking it). A malformed EMCY is a fault: the drive reported an
+        error that cannot be read. Other malformed frames are counted and dropped: losing a
+        PDO or a heartbeat is watched anyway (feedback and heartbeat timeouts)."""
+        cob, size = msg.arbitration_id, len(msg.data)
+        expect = self._expect.get(cob)
+        if expect is None:
+            self._unexpected(msg, "no drive's id")
+        elif size == expect[1]:
+            self.network.notify(cob, msg.data, msg.timestamp)
+        elif cob in self._emcy:
+            i = self._emcy[cob]
+            self.faults[i] = (f"drive {self.ids[i]}: malformed EMCY 0x{cob:03X} with {size} data bytes "
+                              f"[{msg.data.hex(' ')}] (CiA 301: {EMCY_SIZE}), its error cannot be read")
+        else:
+            self._unexpected(msg, f"{expect[0]} has {expect[1]} data bytes")
 
     def _on_tpdo1(self, cob_id, data, timestamp) -> None:
         i = self._index[cob_id]
-        if len(data) != TPDO1.size:
-            self.unexpected_frames += 1
-            return
         self._status[i], counts = TPDO1.unpack(data)
         self.position[i] = counts * self.rad_per_count[i]
 
     def _on_tpdo2(self, cob_id, data, timestamp) -> None:
         i = self._index[cob_id]
-        if len(data) != TPDO2.size:
-            self.unexpected_frames += 1
-            return
         vel, tq = TPDO2.unpack(data)
         self.velocity[i] = vel * self.velocity_factor[i]
         self.torque[i] = cia402.permille_to_torque(tq, self.rated_mnm[i])

@@ -47,6 +47,7 @@ class Drives:
         self.faults = [""] * n                # drive-reported fault, until reset_faults()
         self.bus_error = ""                   # newest bus error, until reset_faults()
         self.unexpected_frames = 0            # unknown ids or wrong lengths, ignored
+        self.last_unexpected = ""             # the newest of them: id, length, data, why
         self.bits = 0                         # bits on the wire sent and received, worst-case stuffing
         self.frames_out = 0
 
@@ -69,6 +70,10 @@ class Drives:
     def state(self, i: int) -> str:
         raise NotImplementedError
 
+    def check_limits(self, tr, torque_limit, velocity_limit, lower, upper) -> None:
+        """Raise ValueError naming the parameter when the joint-side limits (N m, rad/s, rad)
+        do not fit what the protocol carries; the default protocol has nothing to check."""
+
     def stop(self) -> None:
         """Zero torque and leave the enabled state, at shutdown."""
         raise NotImplementedError
@@ -86,13 +91,21 @@ class Drives:
         except can.CanError as exc:
             self.bus_error = f"python-can receive error: {exc}"
 
-    def _send(self, arbitration_id: int, data: bytes) -> None:
+    def _send(self, arbitration_id: int, data: bytes) -> bool:
+        """Send one frame; False (and ``bus_error``) when python-can could not."""
         try:
             self.bus.send(can.Message(arbitration_id=arbitration_id, data=data, is_extended_id=False))
-            self.bits += frame_bits(len(data))
-            self.frames_out += 1
         except can.CanError as exc:
             self.bus_error = f"python-can send error on 0x{arbitration_id:03X}: {exc}"
+            return False
+        self.bits += frame_bits(len(data))
+        self.frames_out += 1
+        return True
+
+    def _unexpected(self, msg: can.Message, why: str) -> None:
+        """Count and describe a frame that is ignored."""
+        self.unexpected_frames += 1
+        self.last_unexpected = f"0x{msg.arbitration_id:03X} [{len(msg.data)}] {msg.data.hex(' ')}: {why}"
 
     def _feedback(self, i: int, position: float, velocity: float, torque: float,
                   msg: can.Message, now: float) -> None:

@@ -34,9 +34,12 @@ class MitDrives(Drives):
         self.clamped = 0   # commands the range clamped (should stay 0: the bridge limits first)
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
-        i = self._index.get(msg.data[0]) if msg.dlc == 6 and msg.arbitration_id == self.reply_id else None
+        if msg.arbitration_id != self.reply_id or len(msg.data) != 6:
+            self._unexpected(msg, f"an MIT reply has id 0x{self.reply_id:03X} and 6 data bytes")
+            return
+        i = self._index.get(msg.data[0])
         if i is None:
-            self.unexpected_frames += 1
+            self._unexpected(msg, f"no motor {msg.data[0]} here")
             return
         _, p, v, t = mit.unpack_reply(self.ranges[i], msg.data)
         self._feedback(i, p, v, t, msg, now)

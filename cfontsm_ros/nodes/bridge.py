@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
@@ -72,6 +73,8 @@ class BridgeNode(Node):
             raise
         self.drives = drives
         self._cmd: JointState | None = None
+        self.internal_errors = 0                # cycles that raised
+        self._unexpected_logged = (0, -math.inf)   # unexpected frames counted at the last log line, when
         self._stats = LoopStats(1.0 / self.rate_hz)
         self._logged_mode = Mode.DISABLED
         self._last_bits, self._last_diag = 0, time.monotonic()
@@ -136,14 +139,12 @@ class BridgeNode(Node):
         start = time.perf_counter()
         now = time.monotonic()
         b = self.bridge
-        tau = None
         ros_now = self.get_clock().now()
-        if self._cmd is not None and b.mode is Mode.RUNNING:
-            c = self._cmd
-            tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9)
-            if tau is None:
-                self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
-        s = b.cycle(now, tau)
+        try:
+            s = b.cycle(now, self._command(ros_now))
+        except Exception as exc:  # noqa: BLE001 -- whatever it was, the drives must get zero
+            self._internal_error(exc)
+            return
         ready = time.perf_counter()
         if b.mode is not self._logged_mode:
             if b.mode is Mode.FAULT:
@@ -159,16 +160,46 @@ class BridgeNode(Node):
             self._pub.publish(m)
         self._stats.tick(start, ready, time.perf_counter())
 
+    def _command(self, ros_now):
+        """The newest command's joint torques if it is usable, else None (zero torque)."""
+        b = self.bridge
+        if self._cmd is None or b.mode is not Mode.RUNNING:
+            return None
+        c = self._cmd
+        tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9)
+        if tau is None:
+            self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
+        return tau
+
+    def _internal_error(self, exc: Exception) -> None:
+        """A cycle raised (a bug, or input nothing checked): latch a fault naming it, log it
+        with its traceback the first time, and send zero torque / disable all the same."""
+        b = self.bridge
+        self.internal_errors += 1
+        b.fault(f"internal error: {exc!r}")
+        if self.internal_errors == 1:
+            self.get_logger().error(f"internal error in the cycle, zero torque from now on:\n{traceback.format_exc()}")
+        try:
+            b.send_zero()
+        except Exception as again:  # noqa: BLE001
+            self.get_logger().error(f"cannot send zero torque either: {again!r}", throttle_duration_sec=1.0)
+
     def _diagnostics(self) -> None:
         b, d = self.bridge, self.drives
         now = time.monotonic()
+        count, since = self._unexpected_logged
+        if d.unexpected_frames > count and now - since >= 10.0:  # at most one line per 10 s
+            self.get_logger().warning(f"{d.unexpected_frames - count} more unexpected CAN frame(s) ignored, "
+                                      f"the newest: {d.last_unexpected}")
+            self._unexpected_logged = (d.unexpected_frames, now)
         load = (d.bits - self._last_bits) / (now - self._last_diag) / self.hw.bitrate
         self._last_bits, self._last_diag = d.bits, now
         level = {Mode.RUNNING: "ok", Mode.DISABLED: "ok", Mode.FAULT: "error"}[b.mode]
         s = self._stats.summary()
         values = dict(mode=b.mode.value, cause=b.cause, command=b.command_issue or "fresh",
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
-                      unexpected_frames=d.unexpected_frames, zero_torque_cycles=b.zero_cycles,
+                      unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
+                      internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
                       saturated_cycles=b.saturated_cycles, **{k: f"{v:.4g}" for k, v in s.items()})
         statuses = [status(self, "bus", level, b.mode.value + (f": {b.cause}" if b.cause else ""), values)]
         for i, nid in enumerate(d.ids):
