@@ -99,7 +99,8 @@ class Bridge:
 
     # -- the cycle --------------------------------------------------------------------------
     def cycle(self, now: float, tau_joint) -> JointSample:
-        """One cycle: poll, check, send. ``tau_joint``: joint torques (N m) or None (zero)."""
+        """One cycle: poll, check, send. ``tau_joint``: joint torques (N m) or None (zero).
+        Torque goes out only while running with every drive enabled."""
         d = self.drives
         if self._started is None:
             self._started = now
@@ -117,7 +118,10 @@ class Bridge:
             if cause:
                 self.fault(cause)
         torque = np.zeros(len(s.q))
-        if self.mode is Mode.RUNNING and tau_joint is not None:
+        off = self._not_enabled() if self.mode is Mode.RUNNING else ""
+        if off and tau_joint is not None:   # one joint alone under torque is no safe state either
+            self.command_issue = f"zero torque until every drive is enabled ({off})"
+        elif self.mode is Mode.RUNNING and tau_joint is not None:
             limited = np.clip(tau_joint, -self.torque_limit, self.torque_limit)
             self.saturated = limited != tau_joint
             self.saturated_cycles += bool(self.saturated.any())
@@ -155,10 +159,14 @@ class Bridge:
                 return f"{j[i]} velocity {s.dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
             if (outside := self._outside(s.q)):
                 return outside
-            if now - self._enabled_at > self.enable_timeout and not all(d.enabled()):
-                off = [f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e]
-                return f"drives not enabled {self.enable_timeout:g} s after enable ({', '.join(off)})"
+            if now - self._enabled_at > self.enable_timeout and (off := self._not_enabled()):
+                return f"drives not enabled {self.enable_timeout:g} s after enable ({off})"
         return ""
+
+    def _not_enabled(self) -> str:
+        """The drives that do not apply torque now, with their states; empty if none."""
+        d = self.drives
+        return ", ".join(f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e)
 
     def _outside(self, q: np.ndarray) -> str:
         for i, name in enumerate(self.jmap.joints):

@@ -345,3 +345,42 @@ def test_cia402_malformed_emcy_faults_and_a_malformed_heartbeat_is_dropped(rig):
     r.inject(can.Message(arbitration_id=0x080 + 7, data=bytes([0x10, 0x23, 0x03]), is_extended_id=False))
     r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
     _assert_safe(r, "drive 7: malformed EMCY 0x087 with 3 data bytes [10 23 03]")
+
+
+def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_gets_no_torque(rig, monkeypatch):
+    """A drive that does not leave fault on the reset edge: within the reset window neither
+    joint gets torque (the bridge enabled meanwhile), then the fault is latched again with the
+    cause it had; no reset edges after that."""
+    import cfontsm_ros.can.emulator as emulator
+    stuck = emulator.cia402.drive_transition
+    monkeypatch.setattr(emulator.cia402, "drive_transition",
+                        lambda cur, cw, last: cur if cur is cia402.State.FAULT else stuck(cur, cw, last))
+    r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1))
+    r.enable()
+    r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
+    assert r.bridge.reset_fault()[0]
+    r.run(0.02)
+    ok, why = r.bridge.enable(True, time.monotonic())
+    assert ok, why
+    r.run(0.2, tau=[0.5, 0.0])
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause        # still within the reset window
+    assert not r.bridge.last_torque.any() and not r.emu.tau_motor.any(), r.emu.tau_motor
+    assert "until every drive is enabled (7: fault)" in r.bridge.command_issue, r.bridge.command_issue
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 500 ms after the fault reset; before it: drive 7: EMCY 0x2310")
+    assert r.drives._cw[1] == cia402.DISABLE_VOLTAGE               # no more reset edges
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_no_torque_to_any_drive_until_every_drive_is_enabled(rig, protocol):
+    r = rig(protocol)
+    r.enable()
+    enabled = r.drives.enabled
+    r.drives.enabled = lambda: [True, False]       # drive 7 dropped out of its enabled state
+    r.run(0.1, tau=[2.0, -1.0])
+    assert r.bridge.mode is Mode.RUNNING and not r.bridge.last_torque.any()
+    assert "until every drive is enabled (7:" in r.bridge.command_issue
+    assert np.abs(r.emu.tau_motor).max() < 0.01, r.emu.tau_motor   # MIT: the nearest code to 0
+    r.drives.enabled = enabled
+    r.run(0.05, tau=[2.0, -1.0])
+    assert np.abs(r.emu.tau_motor).min() > 0.1, r.emu.tau_motor

@@ -13,7 +13,8 @@ receive thread stops and every cycle drains the bus itself, so nothing runs behi
 
 The 402 state machine moves one step per cycle (:func:`cia402.next_controlword`). A drive
 fault or an EMCY is latched in ``faults`` until :meth:`reset_faults`, which also sends the
-fault-reset edge; the bridge never resets a drive fault on its own.
+fault-reset edge to the drives that had one; a drive still in fault RESET_WINDOW s later is
+latched again. The bridge never resets a drive fault on its own.
 """
 
 from __future__ import annotations
@@ -40,6 +41,10 @@ RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadlin
 EMCY_RPDO_TIMEOUT = 0x8250
 NMT_OPERATIONAL = 5
 EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
+# s a drive gets to leave fault after reset_faults(): one leaves within ms of the reset edge;
+# 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
+# the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
+RESET_WINDOW = 0.5
 
 
 def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
@@ -123,7 +128,10 @@ class Cia402Drives(Drives):
         self._expect = {}                  # COB-ID the cycle expects -> (what, data bytes)
         self._status = [None] * n          # newest statusword, None before the first TPDO1
         self._cw = [cia402.DISABLE_VOLTAGE] * n
-        self._resetting = [False] * n
+        self._resetting = [False] * n      # sending fault-reset edges, within RESET_WINDOW
+        self._reset_seen = [False] * n     # seen in fault since the reset
+        self._reset_at: float | None = None  # first poll after reset_faults(), time.monotonic()
+        self._reset_cause = [""] * n       # each drive's fault before the reset
         self.heartbeat_at = np.full(n, -math.inf)  # time.monotonic() of the newest heartbeat
         self.nmt_state = [None] * n        # newest heartbeat state byte
         self.last_emcy = [""] * n
@@ -199,7 +207,11 @@ class Cia402Drives(Drives):
 
     # -- frames -----------------------------------------------------------------------------
     def poll(self, now: float) -> None:
+        """Take the frames, then latch what the drives report: a lost heartbeat, a fault
+        (after a reset: still in fault RESET_WINDOW s later), an invalid statusword."""
         self._now = now
+        if self._reset_at is None:
+            self._reset_at = now
         super().poll(now)
         for i in range(len(self.ids)):
             silent = now - max(self.heartbeat_at[i], self._started)
@@ -209,10 +221,19 @@ class Cia402Drives(Drives):
             if sw is None:
                 continue
             st = _state(sw)
+            faulted = st in (State.FAULT, State.FAULT_REACTION_ACTIVE)
             if self._resetting[i]:
-                if st not in (State.FAULT, State.FAULT_REACTION_ACTIVE):
-                    self._resetting[i] = False
-            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE) and not self.faults[i]:
+                # the newest statusword may still be from before the fault: done once it was
+                # seen in fault and then out of it, or when the window is over
+                self._reset_seen[i] |= faulted
+                if (faulted or not self._reset_seen[i]) and now - self._reset_at <= RESET_WINDOW:
+                    continue
+                self._resetting[i] = False
+                if faulted and not self.faults[i]:
+                    before = f"; before it: {self._reset_cause[i]}" if self._reset_cause[i] else ""
+                    self.faults[i] = (f"drive {self.ids[i]} still in fault (statusword 0x{sw:04X}) "
+                                      f"{RESET_WINDOW * 1e3:.0f} ms after the fault reset{before}")
+            elif faulted and not self.faults[i]:
                 emcy = f", {self.last_emcy[i]}" if self.last_emcy[i] else ""
                 self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){emcy}"
             elif st is None:
@@ -270,10 +291,9 @@ class Cia402Drives(Drives):
         for i, nid in enumerate(self.ids):
             sw = self._status[i]
             st = _state(sw) or State.NOT_READY
-            if self._resetting[i]:
-                cw = cia402.next_controlword(st, True, self._cw[i])
-            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE):
-                cw = cia402.DISABLE_VOLTAGE  # only reset_faults() resets a drive fault
+            if st in (State.FAULT, State.FAULT_REACTION_ACTIVE):
+                # fault-reset edges only within the window after reset_faults(), never on our own
+                cw = cia402.next_controlword(st, True, self._cw[i]) if self._resetting[i] else cia402.DISABLE_VOLTAGE
             else:
                 cw = cia402.next_controlword(st, enable, self._cw[i])
             raw = 0
@@ -294,9 +314,17 @@ class Cia402Drives(Drives):
         return st.value if st else f"invalid statusword 0x{sw:04X}"
 
     def reset_faults(self) -> None:
+        """Clear the latched faults; send fault-reset edges to the drives that had one, until
+        they leave fault or for RESET_WINDOW s; a drive still in fault then is latched again,
+        with the cause it had before."""
+        n = len(self.ids)
+        self._reset_cause = list(self.faults)
+        self._resetting = [bool(f) or _state(sw) in (State.FAULT, State.FAULT_REACTION_ACTIVE)
+                           for f, sw in zip(self.faults, self._status)]
+        self._reset_seen = [False] * n
+        self._reset_at = None
         super().reset_faults()
-        self.last_emcy = [""] * len(self.ids)
-        self._resetting = [True] * len(self.ids)
+        self.last_emcy = [""] * n
 
     def stop(self) -> None:
         """Disable, then NMT pre-operational: PDOs (and their deadline) no longer apply, so
