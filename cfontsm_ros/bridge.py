@@ -3,8 +3,9 @@
 Joint side in, motor side out: :meth:`Bridge.cycle` takes every feedback frame that arrived,
 checks the drives, the bus and the joint limits, and sends one cycle of motor torques, zero
 unless the bridge is running and the command is fresh. Faults latch: zero torque, drives
-disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s);
-command stamps and ages are the caller's (ROS) clock.
+disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s),
+but command stamps are checked against the caller's system clock (the ROS clock without
+use_sim_time) and how long ago the command arrived.
 """
 
 from __future__ import annotations
@@ -73,16 +74,21 @@ class Bridge:
         self.drives.start()
 
     # -- commands ---------------------------------------------------------------------------
-    def check_command(self, names, effort, stamp: float, now: float):
+    def check_command(self, names, effort, stamp: float, now: float, received_age: float):
         """Joint torques (N m) from a command message, or None with the reason in
-        ``command_issue``: stale (older than command_timeout), from the future, inconsistent,
-        unknown or missing joints, non-finite."""
+        ``command_issue``: stale (stamped, or received, longer than command_timeout ago), from
+        the future, inconsistent, unknown or missing joints, non-finite. ``stamp`` and ``now``
+        are the commander's and the caller's (system) clock, s; ``received_age``: s since the
+        message arrived, by a steady clock (a system clock stepped back cannot make it young)."""
         try:
             if len(effort) != len(names):
                 raise ValueError(f"command has {len(names)} names but {len(effort)} efforts")
             unknown = [j for j in names if j not in self.jmap.joints]
             if unknown:
                 raise ValueError(f"command names unknown joint(s) {unknown}")
+            if not received_age <= self.command_timeout:
+                raise ValueError(f"command is stale: received {received_age * 1e3:.1f} ms ago "
+                                 f"(limit {self.command_timeout * 1e3:.0f} ms)")
             age = now - stamp
             if not math.isfinite(age) or age > self.command_timeout:
                 raise ValueError(f"command is stale: {age * 1e3:.1f} ms old (limit {self.command_timeout * 1e3:.0f} ms)")

@@ -270,17 +270,20 @@ def test_stop_leaves_the_drives_disabled(rig, protocol):
 def test_commands_checked_before_they_count(rig):
     b = rig("mit").bridge
     now = 100.0
-    assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now), [2.0, 1.0])
-    for names, effort, stamp, cause in (
-            (["joint1", "joint2"], [1.0, 2.0], now - 0.5, "stale"),
-            (["joint1", "joint2"], [1.0, 2.0], now + 0.5, "future"),
-            (["joint1", "joint2"], [1.0], now, "names but"),
-            (["joint1", "jointX"], [1.0, 2.0], now, "unknown joint"),
-            (["joint1"], [1.0], now, "missing"),
-            (["joint1", "joint2"], [math.nan, 2.0], now, "non-finite"),
-            (["joint1", "joint2"], [1.0, math.inf], now, "non-finite")):
-        assert b.check_command(names, effort, stamp, now) is None
-        assert cause in b.command_issue
+    assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now, 0.001), [2.0, 1.0])
+    for names, effort, stamp, received_age, cause in (
+            (["joint1", "joint2"], [1.0, 2.0], now - 0.5, 0.0, "stale: 500.0 ms old"),
+            # freshly stamped, but received long ago by the steady clock (a stepped system clock)
+            (["joint1", "joint2"], [1.0, 2.0], now, 0.5, "stale: received 500.0 ms ago"),
+            (["joint1", "joint2"], [1.0, 2.0], now, math.nan, "stale: received"),
+            (["joint1", "joint2"], [1.0, 2.0], now + 0.5, 0.0, "future"),
+            (["joint1", "joint2"], [1.0], now, 0.0, "names but"),
+            (["joint1", "jointX"], [1.0, 2.0], now, 0.0, "unknown joint"),
+            (["joint1"], [1.0], now, 0.0, "missing"),
+            (["joint1", "joint2"], [math.nan, 2.0], now, 0.0, "non-finite"),
+            (["joint1", "joint2"], [1.0, math.inf], now, 0.0, "non-finite")):
+        assert b.check_command(names, effort, stamp, now, received_age) is None
+        assert cause in b.command_issue, b.command_issue
 
 
 def test_cia402_start_up_fails_clearly_without_drives():

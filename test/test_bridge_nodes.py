@@ -184,6 +184,7 @@ def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
     for extra, expect in ((["-p", "protocol:=canfd"], "protocol"),
                           (["-p", "bridge:ratio:=[0.0, 1.0]"], "ratio"),
                           (["-p", "drive_timeout_ms:=2"], "drive_timeout_ms"),   # 2 cycles: trips on jitter
+                          (["-p", "use_sim_time:=true"], "parameter 'use_sim_time' = true"),
                           ([], "cannot start")):               # socketcan can0: not on this machine
         out = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.bridge", "--ros-args", "--params-file", hw,
                               *extra], env=env, capture_output=True, text=True, timeout=60)
@@ -289,3 +290,36 @@ def test_an_exception_in_the_cycle_faults_and_the_drives_get_zero(in_process, pr
     assert b.mode.value == "fault" and b.cause == "internal error: RuntimeError('a bug in poll')", b.cause
     assert node.internal_errors > 10 and not b.last_torque.any()
     assert _drives_off(a.emu) and not a.emu.tau_motor.any(), a.emu.tau_motor
+
+
+def test_use_sim_time_cannot_be_set_at_run_time(in_process):
+    from rclpy.parameter import Parameter
+    node = in_process("mit").start()
+    result = node.set_parameters([Parameter("use_sim_time", value=True)])[0]
+    assert not result.successful and "use_sim_time" in result.reason, result
+    assert not node.get_parameter("use_sim_time").value and not node.get_clock().ros_time_is_active
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_a_failure_late_in_start_up_stops_the_drives_and_closes_the_bus(in_process, monkeypatch, protocol):
+    """After the drives are configured (CiA 402: NMT operational) something else fails; the
+    node stops the drives (CiA 402: back to pre-operational) and closes the bus."""
+    import cfontsm_ros.nodes.bridge as bridge_node
+    seen = []
+
+    def broken(node, topics):
+        seen.append(node)
+        raise RuntimeError("recorder cannot start")
+
+    monkeypatch.setattr(bridge_node, "start_recording", broken)
+    a = in_process(protocol)
+    with pytest.raises(RuntimeError, match="recorder cannot start"):
+        a.start()
+    node = seen[0]
+    assert node.bus._is_shutdown
+    if protocol == "cia402":
+        end = time.monotonic() + 2.0
+        while any(a.emu.nmt(i) != "PRE-OPERATIONAL" for i in range(2)) and time.monotonic() < end:
+            time.sleep(0.01)
+        assert [a.emu.nmt(i) for i in range(2)] == ["PRE-OPERATIONAL"] * 2
+    node.destroy_node()

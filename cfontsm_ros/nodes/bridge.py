@@ -29,6 +29,12 @@ from .recorder import start_recording
 from .hardware import declare_hardware
 
 
+# command stamps are compared with the node's clock: under use_sim_time a paused /clock would
+# keep the last command fresh for ever
+SIM_TIME = ("parameter 'use_sim_time' = true: the bridge ages commands by the system clock and "
+            "drives real motors; run it with use_sim_time false")
+
+
 def _stamp(msg) -> float:
     return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
@@ -39,6 +45,8 @@ class BridgeNode(Node):
         declare_loop_parameters(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)
+        if self.get_parameter("use_sim_time").value:
+            raise ValueError(SIM_TIME)
 
         def p(name, value, doc, low=None, high=None, read_only=True):
             return self.declare_parameter(name, value, descriptor(doc, low, high, read_only=read_only)).value
@@ -48,31 +56,41 @@ class BridgeNode(Node):
                       velocity_limit=p("velocity_limit", [6.0] * n, "joint velocity that cuts torque, rad/s"),
                       position_lower=p("position_lower", [-math.pi] * n, "joint soft limit, rad"),
                       position_upper=p("position_upper", [math.pi] * n, "joint soft limit, rad"))
-        command_timeout = p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False)
-        feedback_timeout = p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0)
-        enable_timeout = p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0)
+        timeouts = dict(
+            command_timeout=p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False),
+            feedback_timeout=p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0),
+            enable_timeout=p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0))
         if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
         self.add_on_set_parameters_callback(self._on_set)
 
+        self.bridge = None
         self.bus = hw.open_bus()
         try:
-            if hw.protocol == "mit":
-                drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
-            else:
-                motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
-                drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
-                                      motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
-            self.bridge = Bridge(drives, hw.joints, hw.transmission, command_timeout=command_timeout,
-                                 feedback_timeout=feedback_timeout, enable_timeout=enable_timeout,
-                                 drive_timeout=hw.drive_timeout_ms * 1e-3, **limits)
-            self.bridge.start()
+            self._start(hw, limits, timeouts)
         except Exception:
-            self.bus.shutdown()
+            try:         # whatever failed, the drives configured so far are left safe
+                self.safe_stop()
+            except Exception as exc:  # noqa: BLE001 -- the start-up error is the one to raise
+                self.get_logger().error(f"safe stop after the failed start-up: {exc!r}")
             raise
+
+    def _start(self, hw, limits, timeouts) -> None:
+        """Drives and bridge (configuring the drives, blocking), then the node's interfaces."""
+        n = len(hw.joints)
+        if hw.protocol == "mit":
+            drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
+        else:
+            motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
+            drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
+                                  motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
         self.drives = drives
+        self.bridge = Bridge(drives, hw.joints, hw.transmission, drive_timeout=hw.drive_timeout_ms * 1e-3,
+                             **timeouts, **limits)
+        self.bridge.start()
         self._cmd: JointState | None = None
+        self._cmd_at = -math.inf                # time.monotonic() when it arrived
         self.internal_errors = 0                # cycles that raised
         self._unexpected_logged = (0, -math.inf)   # unexpected frames counted at the last log line, when
         self._stats = LoopStats(1.0 / self.rate_hz)
@@ -98,6 +116,8 @@ class BridgeNode(Node):
 
     def _on_set(self, params) -> SetParametersResult:
         for prm in params:
+            if prm.name == "use_sim_time" and prm.value:
+                return SetParametersResult(successful=False, reason=SIM_TIME)
             if prm.name == "command_timeout":
                 if not 0 < prm.value <= 1.0:
                     return SetParametersResult(successful=False, reason=f"command_timeout = {prm.value}: in (0, 1] s")
@@ -106,7 +126,7 @@ class BridgeNode(Node):
 
     # -- inputs and services -----------------------------------------------------------------
     def _on_cmd(self, msg: JointState) -> None:
-        self._cmd = msg
+        self._cmd, self._cmd_at = msg, time.monotonic()
 
     def _check_commanders(self) -> None:
         n = self.count_publishers("motor_torque_cmd")
@@ -141,7 +161,7 @@ class BridgeNode(Node):
         b = self.bridge
         ros_now = self.get_clock().now()
         try:
-            s = b.cycle(now, self._command(ros_now))
+            s = b.cycle(now, self._command(now, ros_now))
         except Exception as exc:  # noqa: BLE001 -- whatever it was, the drives must get zero
             self._internal_error(exc)
             return
@@ -160,13 +180,14 @@ class BridgeNode(Node):
             self._pub.publish(m)
         self._stats.tick(start, ready, time.perf_counter())
 
-    def _command(self, ros_now):
-        """The newest command's joint torques if it is usable, else None (zero torque)."""
+    def _command(self, now: float, ros_now):
+        """The newest command's joint torques if it is usable, else None (zero torque).
+        ``now``: time.monotonic(); ``ros_now``: the node's clock (the system clock)."""
         b = self.bridge
         if self._cmd is None or b.mode is not Mode.RUNNING:
             return None
         c = self._cmd
-        tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9)
+        tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9, now - self._cmd_at)
         if tau is None:
             self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
         return tau
@@ -215,7 +236,8 @@ class BridgeNode(Node):
     def safe_stop(self) -> None:
         """Zero torque, leave motor mode or disable operation, then close the bus."""
         try:
-            self.bridge.stop()
+            if self.bridge is not None:
+                self.bridge.stop()
         finally:
             time.sleep(0.01)
             self.bus.shutdown()
