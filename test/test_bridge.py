@@ -312,6 +312,42 @@ def test_cia402_start_up_stops_on_a_drive_without_the_rpdo_deadline(monkeypatch)
         VirtualArm("cia402", drive_timeout_ms=100)
 
 
+def test_cia402_start_up_zeroes_the_torque_offset_and_checks_the_mode(monkeypatch):
+    """0x60B2 is added to every target torque: a drive that kept one would push with zero
+    commanded. It is written 0 and read back; 0x6061 must show CST before the first enable.
+    A drive that does not take either stops the start-up, naming the object."""
+    import cfontsm_ros.can.emulator as emulator
+    full = emulator.object_dictionary
+
+    def with_offset(node_id):
+        od = full(node_id)
+        od[cia402.TORQUE_OFFSET].default = 250       # 25 % of rated torque, left by a tuning tool
+        return od
+
+    monkeypatch.setattr(emulator, "object_dictionary", with_offset)
+    arm = VirtualArm("cia402")
+    try:
+        assert [node.sdo[cia402.TORQUE_OFFSET].raw for node in arm.emulator.nodes] == [0, 0]
+        assert [node.sdo[0x6061].raw for node in arm.emulator.nodes] == [cia402.MODE_CST] * 2
+    finally:
+        arm.close()
+
+    def no_offset(node_id):
+        od = full(node_id)
+        del od[cia402.TORQUE_OFFSET]
+        return od
+
+    monkeypatch.setattr(emulator, "object_dictionary", no_offset)
+    with pytest.raises(RuntimeError, match=r"drive 3: torque offset 0x60B2 = 0 not taken"):
+        VirtualArm("cia402")
+    monkeypatch.setattr(emulator, "object_dictionary", full)
+    writes = emulator.DriveEmulator._on_write
+    monkeypatch.setattr(emulator.DriveEmulator, "_on_write",    # a drive that stays in its mode
+                        lambda self, i, index, sub, data: None if index == 0x6060 else writes(self, i, index, sub, data))
+    with pytest.raises(RuntimeError, match=r"drive 3: modes of operation display 0x6061 = 0 after writing 0x6060 = 10"):
+        VirtualArm("cia402")
+
+
 def test_a_late_cycle_while_disabled_is_no_fault(rig):
     r = rig("mit")
     r.run(0.05)

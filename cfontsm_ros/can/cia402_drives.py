@@ -1,9 +1,10 @@
 """CANopen CiA 402 drives in cyclic synchronous torque (CST) mode on a python-can bus.
 
 Start-up (blocking, through the ``canopen`` library): NMT pre-operational; SDO reads of the
-rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10, the interpolation period
-0x60C2, max torque 0x6072, the heartbeat period 0x1017; PDO maps and RPDO1's event timer
-0x1400:05 (the drive's deadline for commands); NMT operational. Then the
+rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10 and torque offset 0x60B2 = 0
+(read back), a read of the mode display 0x6061 (must be 10), the interpolation period 0x60C2,
+max torque 0x6072, the heartbeat period 0x1017; PDO maps and RPDO1's event timer 0x1400:05
+(the drive's deadline for commands, read back); NMT operational. Then the
 receive thread stops and every cycle drains the bus itself, so nothing runs behind the cycle:
 
 - RPDO1 (0x200 + id, master to drive): controlword 0x6040 (U16), target torque 0x6071 (I16)
@@ -74,13 +75,14 @@ def object_dictionary(node_id: int) -> ObjectDictionary:
             (cia402.CONTROLWORD, "Controlword", dt.UNSIGNED16, "rw", 0, True),
             (cia402.STATUSWORD, "Statusword", dt.UNSIGNED16, "ro", 0, True),
             (cia402.MODES_OF_OPERATION, "Modes of operation", dt.INTEGER8, "rw", 0, False),
-            (0x6061, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
+            (cia402.MODES_OF_OPERATION_DISPLAY, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
             (cia402.POSITION_ACTUAL, "Position actual value", dt.INTEGER32, "ro", 0, True),
             (cia402.VELOCITY_ACTUAL, "Velocity actual value", dt.INTEGER32, "ro", 0, True),
             (cia402.TARGET_TORQUE, "Target torque", dt.INTEGER16, "rw", 0, True),
             (cia402.MAX_TORQUE, "Max torque", dt.UNSIGNED16, "rw", 1000, False),
             (cia402.RATED_TORQUE, "Motor rated torque", dt.UNSIGNED32, "rw", 0, False),
-            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True)):
+            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True),
+            (cia402.TORQUE_OFFSET, "Torque offset", dt.INTEGER16, "rw", 0, True)):
         od.add_object(_var(name, index, 0, data_type, access, default, pdo))
     od.add_object(_record("Interpolation time period", cia402.INTERPOLATION_PERIOD, (
         ("Highest sub-index", dt.UNSIGNED8, 2), ("Interpolation time units", dt.UNSIGNED8, 1),
@@ -176,6 +178,9 @@ class Cia402Drives(Drives):
             raise RuntimeError(f"CiA 402 drive {node.id}: motor rated torque 0x6076 = {rated} mN m")
         self.rated_mnm[i] = rated
         node.sdo[cia402.MODES_OF_OPERATION].raw = cia402.MODE_CST
+        # a torque offset left in the drive is added to every target torque, zero included
+        self._write_checked(node, cia402.TORQUE_OFFSET, 0, struct.pack("<h", 0), "torque offset 0x60B2 = 0")
+        self._check_mode(node)
         period_ms = round(1000.0 / self.rate_hz)
         if period_ms >= 1:
             node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = period_ms
@@ -194,16 +199,37 @@ class Cia402Drives(Drives):
             m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
         if self.drive_timeout_ms:
             # the drive's own watchdog: if this process stalls, the drive signals it (EMCY
-            # 0x8250) and, as its fault reaction is set, removes torque. Raw SDO: any EDS.
-            value = struct.pack("<H", self.drive_timeout_ms)
+            # 0x8250) and, as its fault reaction is set, removes torque
+            self._write_checked(node, RPDO1_COM, 5, struct.pack("<H", self.drive_timeout_ms),
+                                f"RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms",
+                                "; drive_timeout_ms: 0 runs without it")
+
+    @staticmethod
+    def _write_checked(node, index: int, sub: int, value: bytes, what: str, hint: str = "") -> None:
+        """Write an object by raw SDO (whatever the EDS holds) and read it back; a drive that
+        does not take it stops the start-up, naming the object."""
+        try:
+            node.sdo.download(index, sub, value)
+            back = node.sdo.upload(index, sub)
+        except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
+            back = str(exc)
+        if back != value:
+            raise RuntimeError(f"CiA 402 drive {node.id}: {what} not taken ({back!r}){hint}")
+
+    @staticmethod
+    def _check_mode(node, tries: int = 5, wait: float = 0.02) -> None:
+        """The modes of operation display 0x6061 must show CST (10) before the first enable;
+        a drive may take a moment to switch (up to ``tries`` reads, ``wait`` s apart)."""
+        for k in range(tries):
             try:
-                node.sdo.download(RPDO1_COM, 5, value)
-                back = node.sdo.upload(RPDO1_COM, 5)
+                shown = struct.unpack("<b", node.sdo.upload(cia402.MODES_OF_OPERATION_DISPLAY, 0)[:1])[0]
             except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
-                back = str(exc)
-            if back != value:
-                raise RuntimeError(f"CiA 402 drive {node.id}: RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms "
-                                   f"not taken ({back!r}); drive_timeout_ms: 0 runs without it")
+                shown = str(exc)
+            if shown == cia402.MODE_CST:
+                return
+            time.sleep(wait)
+        raise RuntimeError(f"CiA 402 drive {node.id}: modes of operation display 0x6061 = {shown!r} after "
+                           f"writing 0x6060 = {cia402.MODE_CST} (CST): the drive did not switch to CST")
 
     # -- frames -----------------------------------------------------------------------------
     def poll(self, now: float) -> None:

@@ -233,9 +233,12 @@ class DriveEmulator:
                         self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
 
     def _on_write(self, i: int, index: int, subindex: int, data: bytes) -> None:
-        """An SDO write from the master: keep RPDO1's event timer (ms) as drive i's deadline."""
+        """An SDO write from the master: keep RPDO1's event timer (ms) as drive i's deadline;
+        a mode of operation written is the mode shown (0x6061) from then on."""
         if (index, subindex) == (RPDO1_COM, 5):
             self._deadline[i] = int.from_bytes(data, "little") * 1e-3
+        elif (index, subindex) == (cia402.MODES_OF_OPERATION, 0):
+            self.nodes[i].set_data(cia402.MODES_OF_OPERATION_DISPLAY, 0, data)
 
     # -- MIT --------------------------------------------------------------------------------------
     def _on_frame(self, msg: can.Message) -> None:
@@ -286,7 +289,7 @@ class DriveEmulator:
             node = self.nodes[i]
             if self.nmt(i) != "OPERATIONAL":
                 continue
-            cst = node.sdo[cia402.MODES_OF_OPERATION].raw == cia402.MODE_CST
+            cst = node.sdo[cia402.MODES_OF_OPERATION_DISPLAY].raw == cia402.MODE_CST
             if self._state[i] is State.OPERATION_ENABLED and cst:
                 limit = node.sdo[cia402.MAX_TORQUE].raw
                 per_mille = max(-limit, min(limit, self._target[i]))
