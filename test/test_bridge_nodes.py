@@ -192,6 +192,20 @@ def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
         assert expect in out.stderr, out.stderr
 
 
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_drive_emulator_refuses_a_real_bus(protocol):
+    """The hardware files name the arm's socketcan can0: the emulator must not answer there
+    as the drives unless told to (then, here, it fails on the missing bus instead)."""
+    env = ros_env()
+    hw = str(CFG / f"hardware_{protocol}.yaml")
+    for extra, expect, unexpected in (([], "parameter 'allow_real_bus' = false", None),
+                                      (["-p", "allow_real_bus:=true"], "cannot start", "allow_real_bus")):
+        out = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.drive_emulator", "--ros-args",
+                              "--params-file", hw, *extra], env=env, capture_output=True, text=True, timeout=60)
+        assert out.returncode == 1, out
+        assert expect in out.stderr and (unexpected is None or unexpected not in out.stderr), out.stderr
+
+
 # -- the bridge node in this process, on a virtual bus: what it does inside its start-up and cycle
 
 class InProcess:

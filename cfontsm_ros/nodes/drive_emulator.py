@@ -1,7 +1,8 @@
 """``drive_emulator``: N drives of either protocol on a python-can bus, backed by the plant.
 
 It reads the same hardware parameters as ``bridge`` (protocol, bus, node ids, transmission),
-plays the drives in a thread of its own (replies go out as soon as a frame arrives), and
+refuses a bus other than python-can ``virtual``, ``remote`` or a ``vcan*`` channel unless
+``allow_real_bus`` is true (the hardware files name the arm's ``can0``), plays the drives in a thread of its own (replies go out as soon as a frame arrives), and
 publishes ``~/plant_state`` (sensor_msgs/JointState: link angles, rad, and rates, the ground
 truth the drives cannot see) and /diagnostics. Fault injection by parameter (``fault.*``, times
 in s since start; a negative time means never). With ``serve_port`` > 0 and a ``virtual``
@@ -51,6 +52,12 @@ class DriveEmulatorNode(Node):
             malformed_hz=p("fault.malformed_hz", 0.0, "malformed frames per second", 0.0, 10000.0),
             seed=p("fault.seed", 0, "random seed"))
         port = p("serve_port", 0, "serve the virtual bus on this loopback port (0: no)", 0, 65535)
+        if not p("allow_real_bus", False, "play the drives on a bus other than virtual, remote or vcan*"
+                 " (the hardware files name the arm's can0)") and not hw.is_test_bus():
+            raise ValueError(f"parameter 'allow_real_bus' = false: drive_emulator would answer as drives "
+                             f"{hw.node_ids} on {hw.interface}:{hw.channel}, where real drives may be; use "
+                             "can.interface virtual or remote or a vcan* channel, or allow_real_bus true "
+                             "on a bus with no drives")
         self.bus = hw.open_bus()
         self._server = None
         if port:

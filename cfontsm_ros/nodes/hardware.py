@@ -32,6 +32,11 @@ class Hardware:
     eds: str
     drive_timeout_ms: int
 
+    def is_test_bus(self) -> bool:
+        """Whether the bus is one made for tests: python-can ``virtual``, ``remote``
+        (python-can-remote) or a SocketCAN ``vcan*`` channel."""
+        return self.interface in ("virtual", "remote") or self.channel.startswith("vcan")
+
     def open_bus(self) -> can.BusABC:
         kw = dict(interface=self.interface, channel=self.channel)
         if self.interface not in ("virtual", "remote"):
