@@ -423,3 +423,24 @@ def test_no_torque_to_any_drive_until_every_drive_is_enabled(rig, protocol):
     r.drives.enabled = enabled
     r.run(0.05, tau=[2.0, -1.0])
     assert np.abs(r.emu.tau_motor).min() > 0.1, r.emu.tau_motor
+
+
+def test_mit_exit_motor_mode_that_failed_to_send_is_sent_again(rig):
+    from cfontsm_ros.can import mit
+    r = rig("mit")
+    r.enable()
+    real_send, exits = r.buses[0].send, []
+
+    def first_exit_fails(msg, timeout=None):
+        if bytes(msg.data) == mit.EXIT_MOTOR_MODE:
+            exits.append(msg.arbitration_id)
+            if exits.count(msg.arbitration_id) == 1:
+                raise can.CanOperationError("Transmit buffer full")
+        return real_send(msg, timeout)
+
+    r.buses[0].send = first_exit_fails
+    assert r.bridge.enable(False, time.monotonic())[0]
+    r.run(0.1)
+    assert r.bridge.mode is Mode.FAULT and "python-can send error" in r.bridge.cause   # a send error is a fault
+    assert sorted(exits) == [3, 3, 7, 7] and r.emu._motor_mode == [False, False], (exits, r.emu._motor_mode)
+    assert r.drives.enabled() == [False, False]

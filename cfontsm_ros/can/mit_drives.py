@@ -48,13 +48,15 @@ class MitDrives(Drives):
 
     def send(self, torque: np.ndarray, enable: bool) -> None:
         for i, motor in enumerate(self.ids):
+            # a mode changes only once its frame went out: an EXIT that python-can could not
+            # send is sent again next cycle, as long as the motors are to be disabled
             if enable and self._mode[i] == REST:
-                self._send(motor, mit.ENTER_MOTOR_MODE)
-                self._mode[i] = ENTERING
+                if self._send(motor, mit.ENTER_MOTOR_MODE):
+                    self._mode[i] = ENTERING
             elif not enable and self._mode[i] != REST:
                 self._send(motor, mit.pack_torque(self.ranges[i], 0.0)[0])
-                self._send(motor, mit.EXIT_MOTOR_MODE)
-                self._mode[i] = REST
+                if self._send(motor, mit.EXIT_MOTOR_MODE):
+                    self._mode[i] = REST
             else:
                 t = float(torque[i]) if enable and self._mode[i] == MOTOR else 0.0
                 data, clamped = mit.pack_torque(self.ranges[i], t)
