@@ -51,6 +51,7 @@ class Bridge:
             raise ValueError(f"position limits: lower {self.lower.tolist()} must be below upper {self.upper.tolist()}")
         if len(drives.ids) != n or len(transmission.ratio) != n:
             raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
+        drives.check_limits(transmission, self.torque_limit, self.velocity_limit, self.lower, self.upper)
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
         # the longest cycle gap while running, and what a longer one means
         self._late = (feedback_timeout, f"drives unwatched for over the feedback timeout ({feedback_timeout * 1e3:.0f} ms)")

@@ -3,6 +3,7 @@ enable sequence, torque and feedback through direction/ratio/offset, and every f
 ending in zero torque."""
 
 import math
+import re
 import time
 import uuid
 
@@ -444,3 +445,18 @@ def test_mit_exit_motor_mode_that_failed_to_send_is_sent_again(rig):
     assert r.bridge.mode is Mode.FAULT and "python-can send error" in r.bridge.cause   # a send error is a fault
     assert sorted(exits) == [3, 3, 7, 7] and r.emu._motor_mode == [False, False], (exits, r.emu._motor_mode)
     assert r.drives.enabled() == [False, False]
+
+
+@pytest.mark.parametrize("name,value,at_motor", [
+    ("position_upper", [6.3, 3.0], "12.7 at the motor, outside its MIT position range [-12.5, 12.5]"),  # 2 q + 0.1
+    ("position_lower", [-3.0, -4.3], "12.7 at the motor"),                   # mirrored: -3 q - 0.2
+    ("velocity_limit", [10.0, 22.0], "66 at the motor, outside its MIT velocity range [-65, 65]"),   # 3 x 22
+    ("torque_limit", [37.0, 10.0], "18.5 at the motor, outside its MIT torque range [-18, 18]"),     # 37 / 2
+])
+def test_mit_limits_that_the_value_ranges_cannot_carry_are_refused(name, value, at_motor):
+    """A soft limit beyond the MIT position range could never trip (the reading saturates at
+    the range's end); a velocity limit beyond the velocity range neither; a torque limit beyond
+    the torque range would be clamped unseen. CiA 402 has no such ranges."""
+    with pytest.raises(ValueError, match=rf"parameter '{name}' = .* for motor \d: {re.escape(at_motor)}"):
+        VirtualArm("mit", **{name: value})
+    VirtualArm("cia402", **{name: value}).close()

@@ -49,8 +49,8 @@ class VirtualArm:
         kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
                   position_upper=[3.0, 3.0], feedback_timeout=0.05, drive_timeout=drive_timeout_ms * 1e-3)
         kw.update(limits)
-        self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
         try:
+            self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
             self.bridge.start()
         except Exception:
             self._shutdown()

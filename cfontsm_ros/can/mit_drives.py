@@ -63,6 +63,25 @@ class MitDrives(Drives):
                 self.clamped += clamped
                 self._send(motor, data)
 
+    def check_limits(self, tr, torque_limit, velocity_limit, lower, upper) -> None:
+        """Each motor's MIT ranges (motor side) must carry the joint limits (joint side, through
+        ``tr``): the soft limits strictly inside the position range and the velocity limit
+        strictly inside the velocity range (a reading saturates at a range's end, so a limit
+        there or beyond could never trip), the torque limit within the torque range."""
+        motor_lower, motor_upper = tr.position_to_motor(np.asarray(lower)), tr.position_to_motor(np.asarray(upper))
+        for i, (r, m) in enumerate(zip(self.ranges, self.ids)):
+            checks = (("position_lower", lower[i], "rad", motor_lower[i], "position", True),
+                      ("position_upper", upper[i], "rad", motor_upper[i], "position", True),
+                      ("velocity_limit", velocity_limit[i], "rad/s", velocity_limit[i] * tr.ratio[i], "velocity", True),
+                      ("torque_limit", torque_limit[i], "N m", torque_limit[i] / tr.ratio[i], "torque", False))
+            for name, value, unit, at_motor, field, strict in checks:
+                lo, hi = getattr(r, field)
+                values = (at_motor,) if field == "position" else (-at_motor, at_motor)
+                inside = all(lo < v < hi if strict else lo <= v <= hi for v in values)
+                if not inside:
+                    raise ValueError(f"parameter '{name}' = {value:g} {unit} for motor {m}: {at_motor:g} at the motor, "
+                                     f"outside its MIT {field} range [{lo:g}, {hi:g}] (mit.{field}_range, ratio, offset)")
+
     def enabled(self) -> list[bool]:
         return [m == MOTOR for m in self._mode]
 
