@@ -71,6 +71,7 @@ def test_enable_sequence_and_start_up_configuration(rig, protocol):
             assert node.sdo[cia402.MODES_OF_OPERATION].raw == cia402.MODE_CST
             assert node.sdo[cia402.MAX_TORQUE].raw == round([10.0, 5.0][i] * 1e6 / RATED[i])
             assert r.emu.rpdo_mapping(i) == [0x60400010, 0x60710010]
+            assert (node.sdo[0x60C2][1].raw, node.sdo[0x60C2][2].raw) == (1, -3)   # 1 ms
         assert r.drives.rated_mnm == RATED
     else:
         assert r.emu._motor_mode == [True, True]

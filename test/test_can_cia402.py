@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from cfontsm_ros.can.cia402 import (FAULT_RESET, State, next_controlword, permille_to_torque,
-                                    state, torque_to_permille)
+from cfontsm_ros.can.cia402 import (FAULT_RESET, State, interpolation_period, next_controlword,
+                                    permille_to_torque, state, torque_to_permille)
 
 
 @pytest.mark.parametrize("word,expected", [
@@ -51,3 +51,18 @@ def test_torque_units_and_clamp():
 def test_unknown_statusword():
     with pytest.raises(ValueError, match="no CiA 402 state"):
         state(0x0001)
+
+
+@pytest.mark.parametrize("rate_hz,expected", [
+    (1000.0, (1, -3)), (400.0, (25, -4)), (250.0, (4, -3)), (2000.0, (5, -4)), (5000.0, (2, -4)),
+    (10.0, (1, -1)), (800.0, (125, -5)), (1 / 0.255, (255, -3))])
+def test_interpolation_period_is_exact(rate_hz, expected):
+    mantissa, exponent = interpolation_period(rate_hz)
+    assert (mantissa, exponent) == expected
+    assert mantissa * 10.0 ** exponent == pytest.approx(1 / rate_hz, rel=1e-12)
+
+
+@pytest.mark.parametrize("rate_hz", [300.0, 3000.0, 1 / 0.256, 1e8])
+def test_interpolation_period_that_is_not_exact_is_refused(rate_hz):
+    with pytest.raises(ValueError, match="rate_hz = .*0x60C2"):
+        interpolation_period(rate_hz)

@@ -76,6 +76,19 @@ def next_controlword(current: State, enable: bool, last_controlword: int = 0) ->
     }[current]
 
 
+def interpolation_period(rate_hz: float) -> tuple[int, int]:
+    """The interpolation period 0x60C2 of a cycle at ``rate_hz``: ``(mantissa, exponent)`` for
+    sub 1 (UNSIGNED8) and sub 2 (INTEGER8), period = mantissa x 10^exponent s, exact, with the
+    coarsest exponent that is (1 kHz: 1 x 10^-3; 400 Hz: 25 x 10^-4). ValueError naming
+    ``rate_hz`` when no mantissa of 1..255 is exact (300 Hz: 3.33 ms)."""
+    for k in range(7):
+        mantissa = round(10 ** k / rate_hz)
+        if 1 <= mantissa <= 255 and abs(mantissa * rate_hz - 10 ** k) <= 1e-9 * 10 ** k:
+            return mantissa, -k
+    raise ValueError(f"rate_hz = {rate_hz:g}: its period {1e3 / rate_hz:.6g} ms is no m x 10^e s with an integer "
+                     f"m in 1..255, as the interpolation period 0x60C2 needs (250, 400, 500, 1000, 2000 Hz are)")
+
+
 def torque_to_permille(torque_nm: float, rated_mnm: int) -> tuple[int, bool]:
     """Motor torque (N m) as 0x6071 INT16 per mille of rated torque; also whether clamped."""
     if not math.isfinite(torque_nm):

@@ -121,6 +121,7 @@ class Cia402Drives(Drives):
         if self.rad_per_count.shape != (n,) or self.velocity_factor.shape != (n,) or self.torque_limit.shape != (n,):
             raise ValueError("counts_per_rev, velocity_factor and torque_limit need one value per drive")
         self.rate_hz, self.heartbeat_ms, self.eds = rate_hz, int(heartbeat_ms), eds
+        self.interpolation = cia402.interpolation_period(rate_hz)   # 0x60C2 (ValueError: not exact)
         self.drive_timeout_ms = int(drive_timeout_ms)
         self.rated_mnm = [0] * n
         self.network = canopen.Network(bus)
@@ -181,10 +182,9 @@ class Cia402Drives(Drives):
         # a torque offset left in the drive is added to every target torque, zero included
         self._write_checked(node, cia402.TORQUE_OFFSET, 0, struct.pack("<h", 0), "torque offset 0x60B2 = 0")
         self._check_mode(node)
-        period_ms = round(1000.0 / self.rate_hz)
-        if period_ms >= 1:
-            node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = period_ms
-            node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = -3
+        mantissa, exponent = self.interpolation
+        node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = mantissa
+        node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = exponent
         node.sdo[cia402.MAX_TORQUE].raw = min(65535, round(self.torque_limit[i] * 1e6 / rated))
         node.sdo[0x1017].raw = self.heartbeat_ms
         for pdo, no, cob, objects in ((node.rpdo, 1, 0x200, (cia402.CONTROLWORD, cia402.TARGET_TORQUE)),
