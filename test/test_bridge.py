@@ -461,3 +461,15 @@ def test_mit_limits_that_the_value_ranges_cannot_carry_are_refused(name, value, 
     with pytest.raises(ValueError, match=rf"parameter '{name}' = .* for motor \d: {re.escape(at_motor)}"):
         VirtualArm("mit", **{name: value})
     VirtualArm("cia402", **{name: value}).close()
+
+
+def test_cia402_losing_tpdo1_alone_is_no_feedback(rig):
+    """TPDO2 (velocity, torque) still comes, TPDO1 (statusword, position) does not: the
+    sample is incomplete, so the feedback is stale and the bridge faults."""
+    r = rig("cia402")
+    r.enable()
+    reply = r.emu._reply
+    r.emu._reply = lambda cob, data: None if cob == 0x180 + 7 else reply(cob, data)
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "no feedback from drive 7 (joint2)", answering=False)   # 7's statusword: frozen
+    assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2 and not r.emu.tau_motor.any()

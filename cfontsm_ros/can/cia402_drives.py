@@ -131,6 +131,8 @@ class Cia402Drives(Drives):
         self._expect = {}                  # COB-ID the cycle expects -> (what, data bytes)
         self._status = [None] * n          # newest statusword, None before the first TPDO1
         self._cw = [cia402.DISABLE_VOLTAGE] * n
+        self._syncs = 0                    # SYNCs sent
+        self._tpdo1_sync = [-1] * n        # SYNCs sent when the newest unpaired TPDO1 came
         self._resetting = [False] * n      # sending fault-reset edges, within RESET_WINDOW
         self._reset_seen = [False] * n     # seen in fault since the reset
         self._reset_at: float | None = None  # first poll after reset_faults(), time.monotonic()
@@ -287,13 +289,20 @@ class Cia402Drives(Drives):
         i = self._index[cob_id]
         self._status[i], counts = TPDO1.unpack(data)
         self.position[i] = counts * self.rad_per_count[i]
+        self._tpdo1_sync[i] = self._syncs
 
     def _on_tpdo2(self, cob_id, data, timestamp) -> None:
+        """A sample is complete, and fresh, with the TPDO2 that follows its TPDO1 between the
+        same two SYNCs of ours (a drive sends both on each SYNC, TPDO1 first): with either
+        one lost, statusword and position or velocity and torque would freeze unseen."""
         i = self._index[cob_id]
         vel, tq = TPDO2.unpack(data)
         self.velocity[i] = vel * self.velocity_factor[i]
         self.torque[i] = cia402.permille_to_torque(tq, self.rated_mnm[i])
-        self.received_at[i] = self._now   # a sample is complete with its second PDO
+        if self._tpdo1_sync[i] != self._syncs:
+            return
+        self._tpdo1_sync[i] = -1
+        self.received_at[i] = self._now
         self.stamp = timestamp
         self.frames_in[i] += 1
 
@@ -328,6 +337,7 @@ class Cia402Drives(Drives):
             self._cw[i] = cw
             self._send(0x200 + nid, RPDO1.pack(cw, raw))
         self._send(SYNC_ID, b"")
+        self._syncs += 1
 
     def enabled(self) -> list[bool]:
         return [_state(sw) is State.OPERATION_ENABLED for sw in self._status]
