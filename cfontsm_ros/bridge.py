@@ -32,9 +32,11 @@ class JointSample:
 class Bridge:
     def __init__(self, drives: Drives, joints, transmission: Transmission, torque_limit,
                  velocity_limit, position_lower, position_upper, command_timeout: float = 0.02,
-                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0):
+                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0,
+                 clock_skew: float = 0.005):
         """Limits are joint side, one per joint: N m, rad/s, rad. ``drive_timeout``: the drives'
-        own timeout on commands (s, 0: none); a cycle later than it is a fault too."""
+        own timeout on commands (s, 0: none); a cycle later than it is a fault too.
+        ``clock_skew``: how far (s) a command's stamp may lie in the future of this host's clock."""
         self.drives, self.tr = drives, transmission
         self.jmap = JointMap(joints)
         n = len(self.jmap.joints)
@@ -53,6 +55,7 @@ class Bridge:
             raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
         drives.check_limits(transmission, self.torque_limit, self.velocity_limit, self.lower, self.upper)
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
+        self.clock_skew = clock_skew
         # the longest cycle gap while running, and what a longer one means
         self._late = (feedback_timeout, f"drives unwatched for over the feedback timeout ({feedback_timeout * 1e3:.0f} ms)")
         if 0 < drive_timeout < feedback_timeout:
@@ -93,8 +96,9 @@ class Bridge:
             age = now - stamp
             if not math.isfinite(age) or age > self.command_timeout:
                 raise ValueError(f"command is stale: {age * 1e3:.1f} ms old (limit {self.command_timeout * 1e3:.0f} ms)")
-            if age < -self.command_timeout:
-                raise ValueError(f"command stamp {-age * 1e3:.1f} ms in the future")
+            if age < -self.clock_skew:
+                raise ValueError(f"command stamp {-age * 1e3:.1f} ms in the future "
+                                 f"(clock_skew {self.clock_skew * 1e3:g} ms)")
             tau = np.asarray(effort, float)[self.jmap.index(names)]
             if not np.isfinite(tau).all():
                 raise ValueError(f"non-finite command {tau.tolist()}")

@@ -273,12 +273,14 @@ def test_commands_checked_before_they_count(rig):
     b = rig("mit").bridge
     now = 100.0
     assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now, 0.001), [2.0, 1.0])
+    assert b.check_command(["joint1", "joint2"], [1.0, 2.0], now + 0.004, now, 0.0) is not None  # skew < 5 ms
     for names, effort, stamp, received_age, cause in (
             (["joint1", "joint2"], [1.0, 2.0], now - 0.5, 0.0, "stale: 500.0 ms old"),
             # freshly stamped, but received long ago by the steady clock (a stepped system clock)
             (["joint1", "joint2"], [1.0, 2.0], now, 0.5, "stale: received 500.0 ms ago"),
             (["joint1", "joint2"], [1.0, 2.0], now, math.nan, "stale: received"),
             (["joint1", "joint2"], [1.0, 2.0], now + 0.5, 0.0, "future"),
+            (["joint1", "joint2"], [1.0, 2.0], now + 0.006, 0.0, "6.0 ms in the future (clock_skew 5 ms)"),
             (["joint1", "joint2"], [1.0], now, 0.0, "names but"),
             (["joint1", "jointX"], [1.0, 2.0], now, 0.0, "unknown joint"),
             (["joint1"], [1.0], now, 0.0, "missing"),

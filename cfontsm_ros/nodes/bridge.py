@@ -59,7 +59,13 @@ class BridgeNode(Node):
         timeouts = dict(
             command_timeout=p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False),
             feedback_timeout=p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0),
-            enable_timeout=p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0))
+            enable_timeout=p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0),
+            # On one host a stamp is never in the future. Across hosts it is the clocks' offset:
+            # NTP / chrony on a LAN keeps it well under 1 ms, PTP to microseconds; 5 ms leaves
+            # margin and stays a quarter of the default command_timeout (an offset is an error
+            # of the stamp's age as large, so a larger one wants a better clock sync).
+            clock_skew=p("clock_skew", 0.005, "how far a command's stamp may be ahead of this host's clock, s",
+                         0.0, 0.1))
         if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
