@@ -35,7 +35,7 @@ class Rig(VirtualArm):
         return time.monotonic() - t0
 
     def enable(self):
-        self.run(0.05)
+        self.run(1.0, until=lambda b: math.isfinite(b.sample.stamp))   # the first feedback
         ok, why = self.bridge.enable(True, time.monotonic())
         assert ok, why
         self.run(0.5, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()))
