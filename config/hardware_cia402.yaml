@@ -31,6 +31,7 @@ bridge:
     position_lower: [-3.0, -2.5]
     position_upper: [1.0, 2.5]
     command_timeout: 0.02
+    clock_skew: 0.005              # s a command's stamp may be ahead of this host's clock
     feedback_timeout: 0.02
     enable_timeout: 1.0
 

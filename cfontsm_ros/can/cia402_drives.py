@@ -46,6 +46,7 @@ EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
 # 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
 # the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
 RESET_WINDOW = 0.5
+FAULT_STATES = (State.FAULT, State.FAULT_REACTION_ACTIVE)
 
 
 def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
@@ -222,7 +223,7 @@ class Cia402Drives(Drives):
     def _check_mode(node, tries: int = 5, wait: float = 0.02) -> None:
         """The modes of operation display 0x6061 must show CST (10) before the first enable;
         a drive may take a moment to switch (up to ``tries`` reads, ``wait`` s apart)."""
-        for k in range(tries):
+        for _ in range(tries):
             try:
                 shown = struct.unpack("<b", node.sdo.upload(cia402.MODES_OF_OPERATION_DISPLAY, 0)[:1])[0]
             except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
@@ -249,7 +250,7 @@ class Cia402Drives(Drives):
             if sw is None:
                 continue
             st = _state(sw)
-            faulted = st in (State.FAULT, State.FAULT_REACTION_ACTIVE)
+            faulted = st in FAULT_STATES
             if self._resetting[i]:
                 # the newest statusword may still be from before the fault: done once it was
                 # seen in fault and then out of it, or when the window is over
@@ -326,7 +327,7 @@ class Cia402Drives(Drives):
         for i, nid in enumerate(self.ids):
             sw = self._status[i]
             st = _state(sw) or State.NOT_READY
-            if st in (State.FAULT, State.FAULT_REACTION_ACTIVE):
+            if st in FAULT_STATES:
                 # fault-reset edges only within the window after reset_faults(), never on our own
                 cw = cia402.next_controlword(st, True, self._cw[i]) if self._resetting[i] else cia402.DISABLE_VOLTAGE
             else:
@@ -355,7 +356,7 @@ class Cia402Drives(Drives):
         with the cause it had before."""
         n = len(self.ids)
         self._reset_cause = list(self.faults)
-        self._resetting = [bool(f) or _state(sw) in (State.FAULT, State.FAULT_REACTION_ACTIVE)
+        self._resetting = [bool(f) or _state(sw) in FAULT_STATES
                            for f, sw in zip(self.faults, self._status)]
         self._reset_seen = [False] * n
         self._reset_at = None
