@@ -3,8 +3,9 @@
 Joint side in, motor side out: :meth:`Bridge.cycle` takes every feedback frame that arrived,
 checks the drives, the bus and the joint limits, and sends one cycle of motor torques, zero
 unless the bridge is running and the command is fresh. Faults latch: zero torque, drives
-disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s);
-command stamps and ages are the caller's (ROS) clock.
+disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s),
+but command stamps are checked against the caller's system clock (the ROS clock without
+use_sim_time) and how long ago the command arrived.
 """
 
 from __future__ import annotations
@@ -31,9 +32,11 @@ class JointSample:
 class Bridge:
     def __init__(self, drives: Drives, joints, transmission: Transmission, torque_limit,
                  velocity_limit, position_lower, position_upper, command_timeout: float = 0.02,
-                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0):
+                 feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0,
+                 clock_skew: float = 0.005):
         """Limits are joint side, one per joint: N m, rad/s, rad. ``drive_timeout``: the drives'
-        own timeout on commands (s, 0: none); a cycle later than it is a fault too."""
+        own timeout on commands (s, 0: none); a cycle later than it is a fault too.
+        ``clock_skew``: how far (s) a command's stamp may lie in the future of this host's clock."""
         self.drives, self.tr = drives, transmission
         self.jmap = JointMap(joints)
         n = len(self.jmap.joints)
@@ -50,7 +53,9 @@ class Bridge:
             raise ValueError(f"position limits: lower {self.lower.tolist()} must be below upper {self.upper.tolist()}")
         if len(drives.ids) != n or len(transmission.ratio) != n:
             raise ValueError(f"{n} joints need {n} drives and transmissions, got {len(drives.ids)}")
+        drives.check_limits(transmission, self.torque_limit, self.velocity_limit, self.lower, self.upper)
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
+        self.clock_skew = clock_skew
         # the longest cycle gap while running, and what a longer one means
         self._late = (feedback_timeout, f"drives unwatched for over the feedback timeout ({feedback_timeout * 1e3:.0f} ms)")
         if 0 < drive_timeout < feedback_timeout:
@@ -73,21 +78,27 @@ class Bridge:
         self.drives.start()
 
     # -- commands ---------------------------------------------------------------------------
-    def check_command(self, names, effort, stamp: float, now: float):
+    def check_command(self, names, effort, stamp: float, now: float, received_age: float):
         """Joint torques (N m) from a command message, or None with the reason in
-        ``command_issue``: stale (older than command_timeout), from the future, inconsistent,
-        unknown or missing joints, non-finite."""
+        ``command_issue``: stale (stamped, or received, longer than command_timeout ago), from
+        the future, inconsistent, unknown or missing joints, non-finite. ``stamp`` and ``now``
+        are the commander's and the caller's (system) clock, s; ``received_age``: s since the
+        message arrived, by a steady clock (a system clock stepped back cannot make it young)."""
         try:
             if len(effort) != len(names):
                 raise ValueError(f"command has {len(names)} names but {len(effort)} efforts")
             unknown = [j for j in names if j not in self.jmap.joints]
             if unknown:
                 raise ValueError(f"command names unknown joint(s) {unknown}")
+            if not received_age <= self.command_timeout:
+                raise ValueError(f"command is stale: received {received_age * 1e3:.1f} ms ago "
+                                 f"(limit {self.command_timeout * 1e3:.0f} ms)")
             age = now - stamp
             if not math.isfinite(age) or age > self.command_timeout:
                 raise ValueError(f"command is stale: {age * 1e3:.1f} ms old (limit {self.command_timeout * 1e3:.0f} ms)")
-            if age < -self.command_timeout:
-                raise ValueError(f"command stamp {-age * 1e3:.1f} ms in the future")
+            if age < -self.clock_skew:
+                raise ValueError(f"command stamp {-age * 1e3:.1f} ms in the future "
+                                 f"(clock_skew {self.clock_skew * 1e3:g} ms)")
             tau = np.asarray(effort, float)[self.jmap.index(names)]
             if not np.isfinite(tau).all():
                 raise ValueError(f"non-finite command {tau.tolist()}")
@@ -99,7 +110,8 @@ class Bridge:
 
     # -- the cycle --------------------------------------------------------------------------
     def cycle(self, now: float, tau_joint) -> JointSample:
-        """One cycle: poll, check, send. ``tau_joint``: joint torques (N m) or None (zero)."""
+        """One cycle: poll, check, send. ``tau_joint``: joint torques (N m) or None (zero).
+        Torque goes out only while running with every drive enabled."""
         d = self.drives
         if self._started is None:
             self._started = now
@@ -117,7 +129,10 @@ class Bridge:
             if cause:
                 self.fault(cause)
         torque = np.zeros(len(s.q))
-        if self.mode is Mode.RUNNING and tau_joint is not None:
+        off = self._not_enabled() if self.mode is Mode.RUNNING else ""
+        if off and tau_joint is not None:   # one joint alone under torque is no safe state either
+            self.command_issue = f"zero torque until every drive is enabled ({off})"
+        elif self.mode is Mode.RUNNING and tau_joint is not None:
             limited = np.clip(tau_joint, -self.torque_limit, self.torque_limit)
             self.saturated = limited != tau_joint
             self.saturated_cycles += bool(self.saturated.any())
@@ -155,10 +170,14 @@ class Bridge:
                 return f"{j[i]} velocity {s.dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
             if (outside := self._outside(s.q)):
                 return outside
-            if now - self._enabled_at > self.enable_timeout and not all(d.enabled()):
-                off = [f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e]
-                return f"drives not enabled {self.enable_timeout:g} s after enable ({', '.join(off)})"
+            if now - self._enabled_at > self.enable_timeout and (off := self._not_enabled()):
+                return f"drives not enabled {self.enable_timeout:g} s after enable ({off})"
         return ""
+
+    def _not_enabled(self) -> str:
+        """The drives that do not apply torque now, with their states; empty if none."""
+        d = self.drives
+        return ", ".join(f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e)
 
     def _outside(self, q: np.ndarray) -> str:
         for i, name in enumerate(self.jmap.joints):
@@ -194,6 +213,12 @@ class Bridge:
         self.drives.reset_faults()
         self.mode, self.cause = Mode.DISABLED, ""
         return True, f"cleared: {cause}; call enable to run"
+
+    def send_zero(self) -> None:
+        """Zero torque and the drives towards disabled, without polling or checking: what the
+        node sends when a cycle raised (a fault is latched by the caller)."""
+        self.last_torque = np.zeros(len(self.jmap.joints))
+        self.drives.send(self.last_torque, enable=False)
 
     def stop(self) -> None:
         """Zero torque and leave the enabled state (at shutdown); the caller closes the bus."""

@@ -3,6 +3,7 @@ enable sequence, torque and feedback through direction/ratio/offset, and every f
 ending in zero torque."""
 
 import math
+import re
 import time
 import uuid
 
@@ -34,7 +35,7 @@ class Rig(VirtualArm):
         return time.monotonic() - t0
 
     def enable(self):
-        self.run(0.05)
+        self.run(1.0, until=lambda b: math.isfinite(b.sample.stamp))   # the first feedback
         ok, why = self.bridge.enable(True, time.monotonic())
         assert ok, why
         self.run(0.5, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()))
@@ -70,6 +71,7 @@ def test_enable_sequence_and_start_up_configuration(rig, protocol):
             assert node.sdo[cia402.MODES_OF_OPERATION].raw == cia402.MODE_CST
             assert node.sdo[cia402.MAX_TORQUE].raw == round([10.0, 5.0][i] * 1e6 / RATED[i])
             assert r.emu.rpdo_mapping(i) == [0x60400010, 0x60710010]
+            assert (node.sdo[0x60C2][1].raw, node.sdo[0x60C2][2].raw) == (1, -3)   # 1 ms
         assert r.drives.rated_mnm == RATED
     else:
         assert r.emu._motor_mode == [True, True]
@@ -270,17 +272,22 @@ def test_stop_leaves_the_drives_disabled(rig, protocol):
 def test_commands_checked_before_they_count(rig):
     b = rig("mit").bridge
     now = 100.0
-    assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now), [2.0, 1.0])
-    for names, effort, stamp, cause in (
-            (["joint1", "joint2"], [1.0, 2.0], now - 0.5, "stale"),
-            (["joint1", "joint2"], [1.0, 2.0], now + 0.5, "future"),
-            (["joint1", "joint2"], [1.0], now, "names but"),
-            (["joint1", "jointX"], [1.0, 2.0], now, "unknown joint"),
-            (["joint1"], [1.0], now, "missing"),
-            (["joint1", "joint2"], [math.nan, 2.0], now, "non-finite"),
-            (["joint1", "joint2"], [1.0, math.inf], now, "non-finite")):
-        assert b.check_command(names, effort, stamp, now) is None
-        assert cause in b.command_issue
+    assert np.allclose(b.check_command(["joint2", "joint1"], [1.0, 2.0], now - 0.001, now, 0.001), [2.0, 1.0])
+    assert b.check_command(["joint1", "joint2"], [1.0, 2.0], now + 0.004, now, 0.0) is not None  # skew < 5 ms
+    for names, effort, stamp, received_age, cause in (
+            (["joint1", "joint2"], [1.0, 2.0], now - 0.5, 0.0, "stale: 500.0 ms old"),
+            # freshly stamped, but received long ago by the steady clock (a stepped system clock)
+            (["joint1", "joint2"], [1.0, 2.0], now, 0.5, "stale: received 500.0 ms ago"),
+            (["joint1", "joint2"], [1.0, 2.0], now, math.nan, "stale: received"),
+            (["joint1", "joint2"], [1.0, 2.0], now + 0.5, 0.0, "future"),
+            (["joint1", "joint2"], [1.0, 2.0], now + 0.006, 0.0, "6.0 ms in the future (clock_skew 5 ms)"),
+            (["joint1", "joint2"], [1.0], now, 0.0, "names but"),
+            (["joint1", "jointX"], [1.0, 2.0], now, 0.0, "unknown joint"),
+            (["joint1"], [1.0], now, 0.0, "missing"),
+            (["joint1", "joint2"], [math.nan, 2.0], now, 0.0, "non-finite"),
+            (["joint1", "joint2"], [1.0, math.inf], now, 0.0, "non-finite")):
+        assert b.check_command(names, effort, stamp, now, received_age) is None
+        assert cause in b.command_issue, b.command_issue
 
 
 def test_cia402_start_up_fails_clearly_without_drives():
@@ -309,6 +316,42 @@ def test_cia402_start_up_stops_on_a_drive_without_the_rpdo_deadline(monkeypatch)
         VirtualArm("cia402", drive_timeout_ms=100)
 
 
+def test_cia402_start_up_zeroes_the_torque_offset_and_checks_the_mode(monkeypatch):
+    """0x60B2 is added to every target torque: a drive that kept one would push with zero
+    commanded. It is written 0 and read back; 0x6061 must show CST before the first enable.
+    A drive that does not take either stops the start-up, naming the object."""
+    import cfontsm_ros.can.emulator as emulator
+    full = emulator.object_dictionary
+
+    def with_offset(node_id):
+        od = full(node_id)
+        od[cia402.TORQUE_OFFSET].default = 250       # 25 % of rated torque, left by a tuning tool
+        return od
+
+    monkeypatch.setattr(emulator, "object_dictionary", with_offset)
+    arm = VirtualArm("cia402")
+    try:
+        assert [node.sdo[cia402.TORQUE_OFFSET].raw for node in arm.emulator.nodes] == [0, 0]
+        assert [node.sdo[0x6061].raw for node in arm.emulator.nodes] == [cia402.MODE_CST] * 2
+    finally:
+        arm.close()
+
+    def no_offset(node_id):
+        od = full(node_id)
+        del od[cia402.TORQUE_OFFSET]
+        return od
+
+    monkeypatch.setattr(emulator, "object_dictionary", no_offset)
+    with pytest.raises(RuntimeError, match=r"drive 3: torque offset 0x60B2 = 0 not taken"):
+        VirtualArm("cia402")
+    monkeypatch.setattr(emulator, "object_dictionary", full)
+    writes = emulator.DriveEmulator._on_write
+    monkeypatch.setattr(emulator.DriveEmulator, "_on_write",    # a drive that stays in its mode
+                        lambda self, i, index, sub, data: None if index == 0x6060 else writes(self, i, index, sub, data))
+    with pytest.raises(RuntimeError, match=r"drive 3: modes of operation display 0x6061 = 0 after writing 0x6060 = 10"):
+        VirtualArm("cia402")
+
+
 def test_a_late_cycle_while_disabled_is_no_fault(rig):
     r = rig("mit")
     r.run(0.05)
@@ -330,3 +373,105 @@ def test_a_late_bridge_cycle_is_named_as_such(rig):
     time.sleep(0.15)
     r.run(0.01, tau=[0.5, 0.0])
     _assert_safe(r, "over the drives' own timeout (100 ms)", answering=True)
+
+
+def test_cia402_malformed_emcy_faults_and_a_malformed_heartbeat_is_dropped(rig):
+    """canopen unpacks EMCY and heartbeat frames without a length check: a short one used to
+    raise out of the cycle. Now a short EMCY is a fault naming it (the drive's error cannot be
+    read), an empty heartbeat is counted, described and dropped."""
+    r = rig("cia402")
+    r.enable()
+    r.inject(can.Message(arbitration_id=0x700 + 3, data=b"", is_extended_id=False))
+    r.run(0.1, tau=[0.5, 0.0])
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause
+    assert "0x703 [0]" in r.drives.last_unexpected and "heartbeat has 1 data byte" in r.drives.last_unexpected
+    r.inject(can.Message(arbitration_id=0x080 + 7, data=bytes([0x10, 0x23, 0x03]), is_extended_id=False))
+    r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7: malformed EMCY 0x087 with 3 data bytes [10 23 03]")
+
+
+def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_gets_no_torque(rig, monkeypatch):
+    """A drive that does not leave fault on the reset edge: within the reset window neither
+    joint gets torque (the bridge enabled meanwhile), then the fault is latched again with the
+    cause it had; no reset edges after that."""
+    import cfontsm_ros.can.emulator as emulator
+    stuck = emulator.cia402.drive_transition
+    monkeypatch.setattr(emulator.cia402, "drive_transition",
+                        lambda cur, cw, last: cur if cur is cia402.State.FAULT else stuck(cur, cw, last))
+    r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1))
+    r.enable()
+    r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
+    assert r.bridge.reset_fault()[0]
+    r.run(0.02)
+    ok, why = r.bridge.enable(True, time.monotonic())
+    assert ok, why
+    r.run(0.2, tau=[0.5, 0.0])
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause        # still within the reset window
+    assert not r.bridge.last_torque.any() and not r.emu.tau_motor.any(), r.emu.tau_motor
+    assert "until every drive is enabled (7: fault)" in r.bridge.command_issue, r.bridge.command_issue
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 500 ms after the fault reset; before it: drive 7: EMCY 0x2310")
+    assert r.drives._cw[1] == cia402.DISABLE_VOLTAGE               # no more reset edges
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_no_torque_to_any_drive_until_every_drive_is_enabled(rig, protocol):
+    r = rig(protocol)
+    r.enable()
+    enabled = r.drives.enabled
+    r.drives.enabled = lambda: [True, False]       # drive 7 dropped out of its enabled state
+    r.run(0.1, tau=[2.0, -1.0])
+    assert r.bridge.mode is Mode.RUNNING and not r.bridge.last_torque.any()
+    assert "until every drive is enabled (7:" in r.bridge.command_issue
+    assert np.abs(r.emu.tau_motor).max() < 0.01, r.emu.tau_motor   # MIT: the nearest code to 0
+    r.drives.enabled = enabled
+    r.run(0.05, tau=[2.0, -1.0])
+    assert np.abs(r.emu.tau_motor).min() > 0.1, r.emu.tau_motor
+
+
+def test_mit_exit_motor_mode_that_failed_to_send_is_sent_again(rig):
+    from cfontsm_ros.can import mit
+    r = rig("mit")
+    r.enable()
+    real_send, exits = r.buses[0].send, []
+
+    def first_exit_fails(msg, timeout=None):
+        if bytes(msg.data) == mit.EXIT_MOTOR_MODE:
+            exits.append(msg.arbitration_id)
+            if exits.count(msg.arbitration_id) == 1:
+                raise can.CanOperationError("Transmit buffer full")
+        return real_send(msg, timeout)
+
+    r.buses[0].send = first_exit_fails
+    assert r.bridge.enable(False, time.monotonic())[0]
+    r.run(0.1)
+    assert r.bridge.mode is Mode.FAULT and "python-can send error" in r.bridge.cause   # a send error is a fault
+    assert sorted(exits) == [3, 3, 7, 7] and r.emu._motor_mode == [False, False], (exits, r.emu._motor_mode)
+    assert r.drives.enabled() == [False, False]
+
+
+@pytest.mark.parametrize("name,value,at_motor", [
+    ("position_upper", [6.3, 3.0], "12.7 at the motor, outside its MIT position range [-12.5, 12.5]"),  # 2 q + 0.1
+    ("position_lower", [-3.0, -4.3], "12.7 at the motor"),                   # mirrored: -3 q - 0.2
+    ("velocity_limit", [10.0, 22.0], "66 at the motor, outside its MIT velocity range [-65, 65]"),   # 3 x 22
+    ("torque_limit", [37.0, 10.0], "18.5 at the motor, outside its MIT torque range [-18, 18]"),     # 37 / 2
+])
+def test_mit_limits_that_the_value_ranges_cannot_carry_are_refused(name, value, at_motor):
+    """A soft limit beyond the MIT position range could never trip (the reading saturates at
+    the range's end); a velocity limit beyond the velocity range neither; a torque limit beyond
+    the torque range would be clamped unseen. CiA 402 has no such ranges."""
+    with pytest.raises(ValueError, match=rf"parameter '{name}' = .* for motor \d: {re.escape(at_motor)}"):
+        VirtualArm("mit", **{name: value})
+    VirtualArm("cia402", **{name: value}).close()
+
+
+def test_cia402_losing_tpdo1_alone_is_no_feedback(rig):
+    """TPDO2 (velocity, torque) still comes, TPDO1 (statusword, position) does not: the
+    sample is incomplete, so the feedback is stale and the bridge faults."""
+    r = rig("cia402")
+    r.enable()
+    reply = r.emu._reply
+    r.emu._reply = lambda cob, data: None if cob == 0x180 + 7 else reply(cob, data)
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "no feedback from drive 7 (joint2)", answering=False)   # 7's statusword: frozen
+    assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2 and not r.emu.tau_motor.any()

@@ -15,7 +15,7 @@ MODE_CST = 10  # 0x6060 modes of operation
 
 # Object indices used by the bridge
 CONTROLWORD, STATUSWORD = 0x6040, 0x6041
-MODES_OF_OPERATION = 0x6060
+MODES_OF_OPERATION, MODES_OF_OPERATION_DISPLAY = 0x6060, 0x6061
 POSITION_ACTUAL, VELOCITY_ACTUAL = 0x6064, 0x606C
 TARGET_TORQUE, MAX_TORQUE, TORQUE_ACTUAL = 0x6071, 0x6072, 0x6077
 RATED_TORQUE, TORQUE_OFFSET, INTERPOLATION_PERIOD = 0x6076, 0x60B2, 0x60C2
@@ -74,6 +74,19 @@ def next_controlword(current: State, enable: bool, last_controlword: int = 0) ->
         State.OPERATION_ENABLED: ENABLE_OPERATION,
         State.QUICK_STOP_ACTIVE: DISABLE_VOLTAGE,
     }[current]
+
+
+def interpolation_period(rate_hz: float) -> tuple[int, int]:
+    """The interpolation period 0x60C2 of a cycle at ``rate_hz``: ``(mantissa, exponent)`` for
+    sub 1 (UNSIGNED8) and sub 2 (INTEGER8), period = mantissa x 10^exponent s, exact, with the
+    coarsest exponent that is (1 kHz: 1 x 10^-3; 400 Hz: 25 x 10^-4). ValueError naming
+    ``rate_hz`` when no mantissa of 1..255 is exact (300 Hz: 3.33 ms)."""
+    for k in range(7):
+        mantissa = round(10 ** k / rate_hz)
+        if 1 <= mantissa <= 255 and abs(mantissa * rate_hz - 10 ** k) <= 1e-9 * 10 ** k:
+            return mantissa, -k
+    raise ValueError(f"rate_hz = {rate_hz:g}: its period {1e3 / rate_hz:.6g} ms is no m x 10^e s with an integer "
+                     f"m in 1..255, as the interpolation period 0x60C2 needs (250, 400, 500, 1000, 2000 Hz are)")
 
 
 def torque_to_permille(torque_nm: float, rated_mnm: int) -> tuple[int, bool]:

@@ -1,9 +1,10 @@
 """CANopen CiA 402 drives in cyclic synchronous torque (CST) mode on a python-can bus.
 
 Start-up (blocking, through the ``canopen`` library): NMT pre-operational; SDO reads of the
-rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10, the interpolation period
-0x60C2, max torque 0x6072, the heartbeat period 0x1017; PDO maps and RPDO1's event timer
-0x1400:05 (the drive's deadline for commands); NMT operational. Then the
+rated torque 0x6076; SDO writes of modes of operation 0x6060 = 10 and torque offset 0x60B2 = 0
+(read back), a read of the mode display 0x6061 (must be 10), the interpolation period 0x60C2,
+max torque 0x6072, the heartbeat period 0x1017; PDO maps and RPDO1's event timer 0x1400:05
+(the drive's deadline for commands, read back); NMT operational. Then the
 receive thread stops and every cycle drains the bus itself, so nothing runs behind the cycle:
 
 - RPDO1 (0x200 + id, master to drive): controlword 0x6040 (U16), target torque 0x6071 (I16)
@@ -13,7 +14,8 @@ receive thread stops and every cycle drains the bus itself, so nothing runs behi
 
 The 402 state machine moves one step per cycle (:func:`cia402.next_controlword`). A drive
 fault or an EMCY is latched in ``faults`` until :meth:`reset_faults`, which also sends the
-fault-reset edge; the bridge never resets a drive fault on its own.
+fault-reset edge to the drives that had one; a drive still in fault RESET_WINDOW s later is
+latched again. The bridge never resets a drive fault on its own.
 """
 
 from __future__ import annotations
@@ -39,6 +41,12 @@ SYNC_ID = 0x080
 RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadline), ms
 EMCY_RPDO_TIMEOUT = 0x8250
 NMT_OPERATIONAL = 5
+EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
+# s a drive gets to leave fault after reset_faults(): one leaves within ms of the reset edge;
+# 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
+# the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
+RESET_WINDOW = 0.5
+FAULT_STATES = (State.FAULT, State.FAULT_REACTION_ACTIVE)
 
 
 def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
@@ -68,13 +76,14 @@ def object_dictionary(node_id: int) -> ObjectDictionary:
             (cia402.CONTROLWORD, "Controlword", dt.UNSIGNED16, "rw", 0, True),
             (cia402.STATUSWORD, "Statusword", dt.UNSIGNED16, "ro", 0, True),
             (cia402.MODES_OF_OPERATION, "Modes of operation", dt.INTEGER8, "rw", 0, False),
-            (0x6061, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
+            (cia402.MODES_OF_OPERATION_DISPLAY, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
             (cia402.POSITION_ACTUAL, "Position actual value", dt.INTEGER32, "ro", 0, True),
             (cia402.VELOCITY_ACTUAL, "Velocity actual value", dt.INTEGER32, "ro", 0, True),
             (cia402.TARGET_TORQUE, "Target torque", dt.INTEGER16, "rw", 0, True),
             (cia402.MAX_TORQUE, "Max torque", dt.UNSIGNED16, "rw", 1000, False),
             (cia402.RATED_TORQUE, "Motor rated torque", dt.UNSIGNED32, "rw", 0, False),
-            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True)):
+            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True),
+            (cia402.TORQUE_OFFSET, "Torque offset", dt.INTEGER16, "rw", 0, True)):
         od.add_object(_var(name, index, 0, data_type, access, default, pdo))
     od.add_object(_record("Interpolation time period", cia402.INTERPOLATION_PERIOD, (
         ("Highest sub-index", dt.UNSIGNED8, 2), ("Interpolation time units", dt.UNSIGNED8, 1),
@@ -113,15 +122,22 @@ class Cia402Drives(Drives):
         if self.rad_per_count.shape != (n,) or self.velocity_factor.shape != (n,) or self.torque_limit.shape != (n,):
             raise ValueError("counts_per_rev, velocity_factor and torque_limit need one value per drive")
         self.rate_hz, self.heartbeat_ms, self.eds = rate_hz, int(heartbeat_ms), eds
+        self.interpolation = cia402.interpolation_period(rate_hz)   # 0x60C2 (ValueError: not exact)
         self.drive_timeout_ms = int(drive_timeout_ms)
         self.rated_mnm = [0] * n
         self.network = canopen.Network(bus)
         self.nodes = []
-        self._index = {}
-        self._known: set[int] = set()   # COB-IDs the cycle expects: TPDOs, EMCY, heartbeat
+        self._index = {}                   # TPDO COB-ID -> drive
+        self._emcy = {}                    # EMCY COB-ID -> drive
+        self._expect = {}                  # COB-ID the cycle expects -> (what, data bytes)
         self._status = [None] * n          # newest statusword, None before the first TPDO1
         self._cw = [cia402.DISABLE_VOLTAGE] * n
-        self._resetting = [False] * n
+        self._syncs = 0                    # SYNCs sent
+        self._tpdo1_sync = [-1] * n        # SYNCs sent when the newest unpaired TPDO1 came
+        self._resetting = [False] * n      # sending fault-reset edges, within RESET_WINDOW
+        self._reset_seen = [False] * n     # seen in fault since the reset
+        self._reset_at: float | None = None  # first poll after reset_faults(), time.monotonic()
+        self._reset_cause = [""] * n       # each drive's fault before the reset
         self.heartbeat_at = np.full(n, -math.inf)  # time.monotonic() of the newest heartbeat
         self.nmt_state = [None] * n        # newest heartbeat state byte
         self.last_emcy = [""] * n
@@ -151,7 +167,9 @@ class Cia402Drives(Drives):
             self.nodes[i].nmt.add_heartbeat_callback(lambda state, i=i: self._on_heartbeat(i, state))
             self.nodes[i].emcy.add_callback(lambda e, i=i: self._on_emcy(i, e))
             self._index[0x180 + nid] = self._index[0x280 + nid] = i
-            self._known |= {0x180 + nid, 0x280 + nid, 0x080 + nid, 0x700 + nid}
+            self._emcy[0x080 + nid] = i
+            self._expect.update({0x180 + nid: ("TPDO1", TPDO1.size), 0x280 + nid: ("TPDO2", TPDO2.size),
+                                 0x080 + nid: ("EMCY", EMCY_SIZE), 0x700 + nid: ("a heartbeat", 1)})
         self._nmt_start_sent = time.time()  # heartbeats sent before it still say pre-operational
         for node in self.nodes:
             node.nmt.state = "OPERATIONAL"
@@ -164,10 +182,12 @@ class Cia402Drives(Drives):
             raise RuntimeError(f"CiA 402 drive {node.id}: motor rated torque 0x6076 = {rated} mN m")
         self.rated_mnm[i] = rated
         node.sdo[cia402.MODES_OF_OPERATION].raw = cia402.MODE_CST
-        period_ms = round(1000.0 / self.rate_hz)
-        if period_ms >= 1:
-            node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = period_ms
-            node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = -3
+        # a torque offset left in the drive is added to every target torque, zero included
+        self._write_checked(node, cia402.TORQUE_OFFSET, 0, struct.pack("<h", 0), "torque offset 0x60B2 = 0")
+        self._check_mode(node)
+        mantissa, exponent = self.interpolation
+        node.sdo[cia402.INTERPOLATION_PERIOD][1].raw = mantissa
+        node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = exponent
         node.sdo[cia402.MAX_TORQUE].raw = min(65535, round(self.torque_limit[i] * 1e6 / rated))
         node.sdo[0x1017].raw = self.heartbeat_ms
         for pdo, no, cob, objects in ((node.rpdo, 1, 0x200, (cia402.CONTROLWORD, cia402.TARGET_TORQUE)),
@@ -182,20 +202,45 @@ class Cia402Drives(Drives):
             m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
         if self.drive_timeout_ms:
             # the drive's own watchdog: if this process stalls, the drive signals it (EMCY
-            # 0x8250) and, as its fault reaction is set, removes torque. Raw SDO: any EDS.
-            value = struct.pack("<H", self.drive_timeout_ms)
+            # 0x8250) and, as its fault reaction is set, removes torque
+            self._write_checked(node, RPDO1_COM, 5, struct.pack("<H", self.drive_timeout_ms),
+                                f"RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms",
+                                "; drive_timeout_ms: 0 runs without it")
+
+    @staticmethod
+    def _write_checked(node, index: int, sub: int, value: bytes, what: str, hint: str = "") -> None:
+        """Write an object by raw SDO (whatever the EDS holds) and read it back; a drive that
+        does not take it stops the start-up, naming the object."""
+        try:
+            node.sdo.download(index, sub, value)
+            back = node.sdo.upload(index, sub)
+        except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
+            back = str(exc)
+        if back != value:
+            raise RuntimeError(f"CiA 402 drive {node.id}: {what} not taken ({back!r}){hint}")
+
+    @staticmethod
+    def _check_mode(node, tries: int = 5, wait: float = 0.02) -> None:
+        """The modes of operation display 0x6061 must show CST (10) before the first enable;
+        a drive may take a moment to switch (up to ``tries`` reads, ``wait`` s apart)."""
+        for _ in range(tries):
             try:
-                node.sdo.download(RPDO1_COM, 5, value)
-                back = node.sdo.upload(RPDO1_COM, 5)
+                shown = struct.unpack("<b", node.sdo.upload(cia402.MODES_OF_OPERATION_DISPLAY, 0)[:1])[0]
             except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
-                back = str(exc)
-            if back != value:
-                raise RuntimeError(f"CiA 402 drive {node.id}: RPDO1 event timer 0x1400:05 = {self.drive_timeout_ms} ms "
-                                   f"not taken ({back!r}); drive_timeout_ms: 0 runs without it")
+                shown = str(exc)
+            if shown == cia402.MODE_CST:
+                return
+            time.sleep(wait)
+        raise RuntimeError(f"CiA 402 drive {node.id}: modes of operation display 0x6061 = {shown!r} after "
+                           f"writing 0x6060 = {cia402.MODE_CST} (CST): the drive did not switch to CST")
 
     # -- frames -----------------------------------------------------------------------------
     def poll(self, now: float) -> None:
+        """Take the frames, then latch what the drives report: a lost heartbeat, a fault
+        (after a reset: still in fault RESET_WINDOW s later), an invalid statusword."""
         self._now = now
+        if self._reset_at is None:
+            self._reset_at = now
         super().poll(now)
         for i in range(len(self.ids)):
             silent = now - max(self.heartbeat_at[i], self._started)
@@ -205,38 +250,60 @@ class Cia402Drives(Drives):
             if sw is None:
                 continue
             st = _state(sw)
+            faulted = st in FAULT_STATES
             if self._resetting[i]:
-                if st not in (State.FAULT, State.FAULT_REACTION_ACTIVE):
-                    self._resetting[i] = False
-            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE) and not self.faults[i]:
+                # the newest statusword may still be from before the fault: done once it was
+                # seen in fault and then out of it, or when the window is over
+                self._reset_seen[i] |= faulted
+                if (faulted or not self._reset_seen[i]) and now - self._reset_at <= RESET_WINDOW:
+                    continue
+                self._resetting[i] = False
+                if faulted and not self.faults[i]:
+                    before = f"; before it: {self._reset_cause[i]}" if self._reset_cause[i] else ""
+                    self.faults[i] = (f"drive {self.ids[i]} still in fault (statusword 0x{sw:04X}) "
+                                      f"{RESET_WINDOW * 1e3:.0f} ms after the fault reset{before}")
+            elif faulted and not self.faults[i]:
                 emcy = f", {self.last_emcy[i]}" if self.last_emcy[i] else ""
                 self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){emcy}"
             elif st is None:
                 self.faults[i] = f"drive {self.ids[i]}: statusword 0x{sw:04X} is no CiA 402 state"
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
-        if msg.arbitration_id not in self._known:
-            self.unexpected_frames += 1
-            return
-        self.network.notify(msg.arbitration_id, msg.data, msg.timestamp)
+        """Hand an expected frame of the right length to ``canopen`` (which unpacks EMCY and
+        heartbeat without checking it). A malformed EMCY is a fault: the drive reported an
+        error that cannot be read. Other malformed frames are counted and dropped: losing a
+        PDO or a heartbeat is watched anyway (feedback and heartbeat timeouts)."""
+        cob, size = msg.arbitration_id, len(msg.data)
+        expect = self._expect.get(cob)
+        if expect is None:
+            self._unexpected(msg, "no drive's id")
+        elif size == expect[1]:
+            self.network.notify(cob, msg.data, msg.timestamp)
+        elif cob in self._emcy:
+            i = self._emcy[cob]
+            self.faults[i] = (f"drive {self.ids[i]}: malformed EMCY 0x{cob:03X} with {size} data bytes "
+                              f"[{msg.data.hex(' ')}] (CiA 301: {EMCY_SIZE}), its error cannot be read")
+        else:
+            self._unexpected(msg, f"{expect[0]} has {expect[1]} data bytes")
 
     def _on_tpdo1(self, cob_id, data, timestamp) -> None:
         i = self._index[cob_id]
-        if len(data) != TPDO1.size:
-            self.unexpected_frames += 1
-            return
         self._status[i], counts = TPDO1.unpack(data)
         self.position[i] = counts * self.rad_per_count[i]
+        self._tpdo1_sync[i] = self._syncs
 
     def _on_tpdo2(self, cob_id, data, timestamp) -> None:
+        """A sample is complete, and fresh, with the TPDO2 that follows its TPDO1 between the
+        same two SYNCs of ours (a drive sends both on each SYNC, TPDO1 first): with either
+        one lost, statusword and position or velocity and torque would freeze unseen."""
         i = self._index[cob_id]
-        if len(data) != TPDO2.size:
-            self.unexpected_frames += 1
-            return
         vel, tq = TPDO2.unpack(data)
         self.velocity[i] = vel * self.velocity_factor[i]
         self.torque[i] = cia402.permille_to_torque(tq, self.rated_mnm[i])
-        self.received_at[i] = self._now   # a sample is complete with its second PDO
+        if self._tpdo1_sync[i] != self._syncs:
+            return
+        self._tpdo1_sync[i] = -1
+        self.received_at[i] = self._now
         self.stamp = timestamp
         self.frames_in[i] += 1
 
@@ -260,10 +327,9 @@ class Cia402Drives(Drives):
         for i, nid in enumerate(self.ids):
             sw = self._status[i]
             st = _state(sw) or State.NOT_READY
-            if self._resetting[i]:
-                cw = cia402.next_controlword(st, True, self._cw[i])
-            elif st in (State.FAULT, State.FAULT_REACTION_ACTIVE):
-                cw = cia402.DISABLE_VOLTAGE  # only reset_faults() resets a drive fault
+            if st in FAULT_STATES:
+                # fault-reset edges only within the window after reset_faults(), never on our own
+                cw = cia402.next_controlword(st, True, self._cw[i]) if self._resetting[i] else cia402.DISABLE_VOLTAGE
             else:
                 cw = cia402.next_controlword(st, enable, self._cw[i])
             raw = 0
@@ -272,6 +338,7 @@ class Cia402Drives(Drives):
             self._cw[i] = cw
             self._send(0x200 + nid, RPDO1.pack(cw, raw))
         self._send(SYNC_ID, b"")
+        self._syncs += 1
 
     def enabled(self) -> list[bool]:
         return [_state(sw) is State.OPERATION_ENABLED for sw in self._status]
@@ -284,9 +351,17 @@ class Cia402Drives(Drives):
         return st.value if st else f"invalid statusword 0x{sw:04X}"
 
     def reset_faults(self) -> None:
+        """Clear the latched faults; send fault-reset edges to the drives that had one, until
+        they leave fault or for RESET_WINDOW s; a drive still in fault then is latched again,
+        with the cause it had before."""
+        n = len(self.ids)
+        self._reset_cause = list(self.faults)
+        self._resetting = [bool(f) or _state(sw) in FAULT_STATES
+                           for f, sw in zip(self.faults, self._status)]
+        self._reset_seen = [False] * n
+        self._reset_at = None
         super().reset_faults()
-        self.last_emcy = [""] * len(self.ids)
-        self._resetting = [True] * len(self.ids)
+        self.last_emcy = [""] * n
 
     def stop(self) -> None:
         """Disable, then NMT pre-operational: PDOs (and their deadline) no longer apply, so

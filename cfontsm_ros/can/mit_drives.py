@@ -34,9 +34,12 @@ class MitDrives(Drives):
         self.clamped = 0   # commands the range clamped (should stay 0: the bridge limits first)
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
-        i = self._index.get(msg.data[0]) if msg.dlc == 6 and msg.arbitration_id == self.reply_id else None
+        if msg.arbitration_id != self.reply_id or len(msg.data) != 6:
+            self._unexpected(msg, f"an MIT reply has id 0x{self.reply_id:03X} and 6 data bytes")
+            return
+        i = self._index.get(msg.data[0])
         if i is None:
-            self.unexpected_frames += 1
+            self._unexpected(msg, f"no motor {msg.data[0]} here")
             return
         _, p, v, t = mit.unpack_reply(self.ranges[i], msg.data)
         self._feedback(i, p, v, t, msg, now)
@@ -45,18 +48,39 @@ class MitDrives(Drives):
 
     def send(self, torque: np.ndarray, enable: bool) -> None:
         for i, motor in enumerate(self.ids):
+            # a mode changes only once its frame went out: an EXIT that python-can could not
+            # send is sent again next cycle, as long as the motors are to be disabled
             if enable and self._mode[i] == REST:
-                self._send(motor, mit.ENTER_MOTOR_MODE)
-                self._mode[i] = ENTERING
+                if self._send(motor, mit.ENTER_MOTOR_MODE):
+                    self._mode[i] = ENTERING
             elif not enable and self._mode[i] != REST:
                 self._send(motor, mit.pack_torque(self.ranges[i], 0.0)[0])
-                self._send(motor, mit.EXIT_MOTOR_MODE)
-                self._mode[i] = REST
+                if self._send(motor, mit.EXIT_MOTOR_MODE):
+                    self._mode[i] = REST
             else:
                 t = float(torque[i]) if enable and self._mode[i] == MOTOR else 0.0
                 data, clamped = mit.pack_torque(self.ranges[i], t)
                 self.clamped += clamped
                 self._send(motor, data)
+
+    def check_limits(self, tr, torque_limit, velocity_limit, lower, upper) -> None:
+        """Each motor's MIT ranges (motor side) must carry the joint limits (joint side, through
+        ``tr``): the soft limits strictly inside the position range and the velocity limit
+        strictly inside the velocity range (a reading saturates at a range's end, so a limit
+        there or beyond could never trip), the torque limit within the torque range."""
+        motor_lower, motor_upper = tr.position_to_motor(np.asarray(lower)), tr.position_to_motor(np.asarray(upper))
+        for i, (r, m) in enumerate(zip(self.ranges, self.ids)):
+            checks = (("position_lower", lower[i], "rad", motor_lower[i], "position", True),
+                      ("position_upper", upper[i], "rad", motor_upper[i], "position", True),
+                      ("velocity_limit", velocity_limit[i], "rad/s", velocity_limit[i] * tr.ratio[i], "velocity", True),
+                      ("torque_limit", torque_limit[i], "N m", torque_limit[i] / tr.ratio[i], "torque", False))
+            for name, value, unit, at_motor, field, strict in checks:
+                lo, hi = getattr(r, field)
+                values = (at_motor,) if field == "position" else (-at_motor, at_motor)
+                inside = all(lo < v < hi if strict else lo <= v <= hi for v in values)
+                if not inside:
+                    raise ValueError(f"parameter '{name}' = {value:g} {unit} for motor {m}: {at_motor:g} at the motor, "
+                                     f"outside its MIT {field} range [{lo:g}, {hi:g}] (mit.{field}_range, ratio, offset)")
 
     def enabled(self) -> list[bool]:
         return [m == MOTOR for m in self._mode]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
@@ -28,6 +29,12 @@ from .recorder import start_recording
 from .hardware import declare_hardware
 
 
+# command stamps are compared with the node's clock: under use_sim_time a paused /clock would
+# keep the last command fresh for ever
+SIM_TIME = ("parameter 'use_sim_time' = true: the bridge ages commands by the system clock and "
+            "drives real motors; run it with use_sim_time false")
+
+
 def _stamp(msg) -> float:
     return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
@@ -38,6 +45,8 @@ class BridgeNode(Node):
         declare_loop_parameters(self)
         hw = self.hw = declare_hardware(self)
         n = len(hw.joints)
+        if self.get_parameter("use_sim_time").value:
+            raise ValueError(SIM_TIME)
 
         def p(name, value, doc, low=None, high=None, read_only=True):
             return self.declare_parameter(name, value, descriptor(doc, low, high, read_only=read_only)).value
@@ -47,31 +56,49 @@ class BridgeNode(Node):
                       velocity_limit=p("velocity_limit", [6.0] * n, "joint velocity that cuts torque, rad/s"),
                       position_lower=p("position_lower", [-math.pi] * n, "joint soft limit, rad"),
                       position_upper=p("position_upper", [math.pi] * n, "joint soft limit, rad"))
-        command_timeout = p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False)
-        feedback_timeout = p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0)
-        enable_timeout = p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0)
+        timeouts = dict(
+            command_timeout=p("command_timeout", 0.02, "oldest usable command, s", 0.001, 1.0, read_only=False),
+            feedback_timeout=p("feedback_timeout", 0.02, "longest silence of a drive, s", 0.001, 1.0),
+            enable_timeout=p("enable_timeout", 1.0, "time the drives get to enable, s", 0.01, 10.0),
+            # On one host a stamp is never in the future. Across hosts it is the clocks' offset:
+            # NTP / chrony on a LAN keeps it well under 1 ms, PTP to microseconds; 5 ms leaves
+            # margin and stays a quarter of the default command_timeout (an offset is an error
+            # of the stamp's age as large, so a larger one wants a better clock sync).
+            clock_skew=p("clock_skew", 0.005, "how far a command's stamp may be ahead of this host's clock, s",
+                         0.0, 0.1))
         if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
         self.add_on_set_parameters_callback(self._on_set)
 
+        self.bridge = None
         self.bus = hw.open_bus()
         try:
-            if hw.protocol == "mit":
-                drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
-            else:
-                motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
-                drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
-                                      motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
-            self.bridge = Bridge(drives, hw.joints, hw.transmission, command_timeout=command_timeout,
-                                 feedback_timeout=feedback_timeout, enable_timeout=enable_timeout,
-                                 drive_timeout=hw.drive_timeout_ms * 1e-3, **limits)
-            self.bridge.start()
+            self._start(hw, limits, timeouts)
         except Exception:
-            self.bus.shutdown()
+            try:         # whatever failed, the drives configured so far are left safe
+                self.safe_stop()
+            except Exception as exc:  # noqa: BLE001 -- the start-up error is the one to raise
+                self.get_logger().error(f"safe stop after the failed start-up: {exc!r}")
             raise
+
+    def _start(self, hw, limits, timeouts) -> None:
+        """Drives and bridge (configuring the drives, blocking), then the node's interfaces."""
+        n = len(hw.joints)
+        if hw.protocol == "mit":
+            drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
+        else:
+            motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
+            drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
+                                  motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
         self.drives = drives
+        self.bridge = Bridge(drives, hw.joints, hw.transmission, drive_timeout=hw.drive_timeout_ms * 1e-3,
+                             **timeouts, **limits)
+        self.bridge.start()
         self._cmd: JointState | None = None
+        self._cmd_at = -math.inf                # time.monotonic() when it arrived
+        self.internal_errors = 0                # cycles that raised
+        self._unexpected_logged = (0, -math.inf)   # unexpected frames counted at the last log line, when
         self._stats = LoopStats(1.0 / self.rate_hz)
         self._logged_mode = Mode.DISABLED
         self._last_bits, self._last_diag = 0, time.monotonic()
@@ -95,6 +122,8 @@ class BridgeNode(Node):
 
     def _on_set(self, params) -> SetParametersResult:
         for prm in params:
+            if prm.name == "use_sim_time" and prm.value:
+                return SetParametersResult(successful=False, reason=SIM_TIME)
             if prm.name == "command_timeout":
                 if not 0 < prm.value <= 1.0:
                     return SetParametersResult(successful=False, reason=f"command_timeout = {prm.value}: in (0, 1] s")
@@ -103,7 +132,7 @@ class BridgeNode(Node):
 
     # -- inputs and services -----------------------------------------------------------------
     def _on_cmd(self, msg: JointState) -> None:
-        self._cmd = msg
+        self._cmd, self._cmd_at = msg, time.monotonic()
 
     def _check_commanders(self) -> None:
         n = self.count_publishers("motor_torque_cmd")
@@ -136,14 +165,12 @@ class BridgeNode(Node):
         start = time.perf_counter()
         now = time.monotonic()
         b = self.bridge
-        tau = None
         ros_now = self.get_clock().now()
-        if self._cmd is not None and b.mode is Mode.RUNNING:
-            c = self._cmd
-            tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9)
-            if tau is None:
-                self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
-        s = b.cycle(now, tau)
+        try:
+            s = b.cycle(now, self._command(now, ros_now))
+        except Exception as exc:  # noqa: BLE001 -- whatever it was, the drives must get zero
+            self._internal_error(exc)
+            return
         ready = time.perf_counter()
         if b.mode is not self._logged_mode:
             if b.mode is Mode.FAULT:
@@ -159,16 +186,47 @@ class BridgeNode(Node):
             self._pub.publish(m)
         self._stats.tick(start, ready, time.perf_counter())
 
+    def _command(self, now: float, ros_now):
+        """The newest command's joint torques if it is usable, else None (zero torque).
+        ``now``: time.monotonic(); ``ros_now``: the node's clock (the system clock)."""
+        b = self.bridge
+        if self._cmd is None or b.mode is not Mode.RUNNING:
+            return None
+        c = self._cmd
+        tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9, now - self._cmd_at)
+        if tau is None:
+            self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
+        return tau
+
+    def _internal_error(self, exc: Exception) -> None:
+        """A cycle raised (a bug, or input nothing checked): latch a fault naming it, log it
+        with its traceback the first time, and send zero torque / disable all the same."""
+        b = self.bridge
+        self.internal_errors += 1
+        b.fault(f"internal error: {exc!r}")
+        if self.internal_errors == 1:
+            self.get_logger().error(f"internal error in the cycle, zero torque from now on:\n{traceback.format_exc()}")
+        try:
+            b.send_zero()
+        except Exception as again:  # noqa: BLE001
+            self.get_logger().error(f"cannot send zero torque either: {again!r}", throttle_duration_sec=1.0)
+
     def _diagnostics(self) -> None:
         b, d = self.bridge, self.drives
         now = time.monotonic()
+        count, since = self._unexpected_logged
+        if d.unexpected_frames > count and now - since >= 10.0:  # at most one line per 10 s
+            self.get_logger().warning(f"{d.unexpected_frames - count} more unexpected CAN frame(s) ignored, "
+                                      f"the newest: {d.last_unexpected}")
+            self._unexpected_logged = (d.unexpected_frames, now)
         load = (d.bits - self._last_bits) / (now - self._last_diag) / self.hw.bitrate
         self._last_bits, self._last_diag = d.bits, now
         level = {Mode.RUNNING: "ok", Mode.DISABLED: "ok", Mode.FAULT: "error"}[b.mode]
         s = self._stats.summary()
         values = dict(mode=b.mode.value, cause=b.cause, command=b.command_issue or "fresh",
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
-                      unexpected_frames=d.unexpected_frames, zero_torque_cycles=b.zero_cycles,
+                      unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
+                      internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
                       saturated_cycles=b.saturated_cycles, **{k: f"{v:.4g}" for k, v in s.items()})
         statuses = [status(self, "bus", level, b.mode.value + (f": {b.cause}" if b.cause else ""), values)]
         for i, nid in enumerate(d.ids):
@@ -184,7 +242,8 @@ class BridgeNode(Node):
     def safe_stop(self) -> None:
         """Zero torque, leave motor mode or disable operation, then close the bus."""
         try:
-            self.bridge.stop()
+            if self.bridge is not None:
+                self.bridge.stop()
         finally:
             time.sleep(0.01)
             self.bus.shutdown()
