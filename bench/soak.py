@@ -30,7 +30,8 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import Recorder, drive_timeout_ms, enable_nodes, ros_env, split_cpus, start_node, stop_node
+from cfontsm_ros.demo import (PLANT_STATUS, Recorder, drive_timeout_ms, enable_nodes, ros_env, split_cpus, start_node,
+                             stop_node)
 
 
 def rss_mib(pid: int) -> float:
@@ -103,7 +104,8 @@ def main():
             sub = None
 
     try:
-        enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60)
+        enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60,
+                     heard_by=PLANT_STATUS[args.stack == "can"])
         t0 = time.monotonic()
         diag, faults, rss, steal = [], [], {}, []
         watch("first")

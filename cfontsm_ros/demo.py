@@ -223,10 +223,31 @@ def plot_analysis(res: dict, out_dir, title: str) -> list:
     return plot_runs(Path(out_dir), title, {"controller": run})
 
 
-def enable_nodes(rec: Recorder, nodes, tries: int = 20, check=lambda: None) -> None:
+PLANT_STATUS = {False: "sim_plant: plant", True: "bridge: bus"}  # what takes the commands: sim, CAN
+
+
+def wait_heard(rec: Recorder, status: str, timeout: float = 30.0, check=lambda: None) -> None:
+    """Wait until the diagnostics ``status`` of what takes the commands (``sim_plant: plant``,
+    ``bridge: bus``) says they arrive fresh. Enabled before then, the controller runs its law
+    against an arm that does not get its torque: the reference blends in, the arm stays, and
+    the following error faults it (the commands were heard 0.7-2.9 s after the joint states)."""
+    rec.diagnostics.pop(status, None)  # an earlier process's word does not count
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        check()
+        if rec.spin_for(1.0, until=lambda: rec.diagnostics.get(status, {}).get("command") == "fresh"):
+            return
+    raise RuntimeError(f"{status}: the controller's commands not heard within {timeout:g} s "
+                       f"({rec.diagnostics.get(status, {}).get('command', 'no diagnostics')})")
+
+
+def enable_nodes(rec: Recorder, nodes, tries: int = 20, check=lambda: None, heard_by: str | None = None) -> None:
     """Call ``<node>/enable`` for each node in order, retrying: a node may not have matched
-    its inputs yet. ``check`` runs before each try (raise to give up)."""
+    its inputs yet. ``check`` runs before each try (raise to give up). With ``heard_by``, the
+    controller is enabled only once that status says its commands arrive (:func:`wait_heard`)."""
     for node in nodes:
+        if node == "controller" and heard_by:
+            wait_heard(rec, heard_by, check=check)
         for _ in range(tries):
             check()
             ok, why = rec.enable(True, node=node, timeout=5.0)
@@ -278,7 +299,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
             _check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
         enable_nodes(rec, ["bridge", "controller"] if emulate else ["controller"],
-                     check=lambda: _check_alive(names, procs))
+                     check=lambda: _check_alive(names, procs), heard_by=PLANT_STATUS[bool(emulate)])
         rec.decode()
         for v in rec.data.values():
             v.clear()
@@ -290,7 +311,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         rec.spin_for(duration - int(duration))
         rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
         diag = dict(rec.diagnostics.get("controller: loop", {}))
-        plant_diag = dict(rec.diagnostics.get("bridge: bus" if emulate else "sim_plant: plant", {}))
+        plant_diag = dict(rec.diagnostics.get(PLANT_STATUS[bool(emulate)], {}))
     finally:
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
         rec.close()

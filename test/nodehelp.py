@@ -3,6 +3,7 @@
 import time
 
 from cfontsm_ros.config import config_dir
+from cfontsm_ros.demo import wait_heard
 
 CFG = config_dir()
 
@@ -18,6 +19,8 @@ def wait_for(rec, cond, timeout, what):
 
 
 def enable(rec, timeout=20.0):
+    """Enable the controller once sim_plant hears its commands, retrying up to ``timeout`` s."""
+    wait_heard(rec, "sim_plant: plant")
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         ok, why = rec.enable(True)

@@ -41,7 +41,8 @@ def test_plant_restarted(rec, nodes):
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states from the new plant")
     enable(rec)
     rec.spin_for(1.0)
-    assert diag(rec)["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0
+    d = diag(rec)
+    assert d["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0, d
 
 
 class FakeArm:
@@ -134,6 +135,10 @@ def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
         assert "two commanders" in d["command"], d
     finally:
         rec.node.destroy_publisher(intruder)
+    d = diag(rec)
+    if d["mode"] == "fault":  # the arm fell while it got no torque: the following error
+        assert "tracking error" in d["cause"], d
+        enable(rec)
     rec.spin_for(1.0)
     rec.decode()
     assert rec.applied != [0.0, 0.0]            # the controller's torque applies again

@@ -66,7 +66,8 @@ def test_plant_killed_gives_zero_torque(rec, nodes):
     rec.spin_for(1.0)
     plant.kill()
     wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after the plant died")
-    assert diag(rec)["mode"] == "fault"
+    d = diag(rec)
+    assert d["mode"] == "fault", d
 
 
 @pytest.mark.parametrize("bad,cause", [
@@ -264,7 +265,8 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     enable(rec)
     rec.spin_for(1.0)
-    assert diag(rec)["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0.0
+    d = diag(rec)
+    assert d["mode"] == "running" and max(abs(x) for x in last_cmd(rec)) > 0.0, d
     main = _sched(ctrl.pid, ctrl.pid)
     dds = [_sched(ctrl.pid, int(t)) for t in os.listdir(f"/proc/{ctrl.pid}/task")
            if open(f"/proc/{ctrl.pid}/task/{t}/comm").read().startswith("dds.")]
