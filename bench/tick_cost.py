@@ -82,7 +82,8 @@ def main():
     p.add_argument("--controller", default="cfontsm")
     args = p.parse_args()
     ros_env()
-    rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}"])
+    # the state fed in stands still while the reference moves: no following error to judge
+    rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0"])
     node = ControllerNode()
     msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])
     msg.header.stamp = node.get_clock().now().to_msg()
@@ -93,6 +94,8 @@ def main():
     node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in: steady state
     hot = run(node, msg, args.ticks, 0.0) | run_reference(args.ticks, 0.0)
     cold = run(node, msg, args.ticks, 1.0 / node.rate_hz) | run_reference(args.ticks, 1.0 / node.rate_hz)
+    if node._mode.value != "running":  # a faulted tick only publishes zero: its figures would mislead
+        raise SystemExit(f"the controller left running: {node._cause}")
     print(f"controller {args.controller}, {args.ticks} ticks each; µs")
     print(f"  {'part':<11} {'hot p50':>8} {'p90':>7} {'p99':>7}   {'cold p50':>8} {'p90':>7} {'p99':>7}   cold/hot p50")
     for part in hot:
