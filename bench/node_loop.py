@@ -88,7 +88,7 @@ def main():
         r = measure(kind, args.seconds, args.rate, args.priority, args.pin)
         c, s, b = r["controller"], r["sim_plant"], r["bare"]
         print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}{', pinned' * args.pin}: {args.seconds:g} s at "
-              f"{args.rate:g} Hz, controller in mode {c.get('mode')}")
+              f"{args.rate:g} Hz, controller in mode {c.get('mode')}" + (f" ({c.get('cause')})" if c.get('cause') else ""))
         print(f"  {'':<12} " + " ".join(f"{k:>18}" for k in keys))
         for name, d in (("controller", c), ("sim_plant", s), ("bare timer", b)):
             print(f"  {name:<12} " + " ".join(f"{float(d.get(k, 'nan')):>18.4g}" for k in keys))

@@ -144,6 +144,41 @@ def test_running_refuses_a_b_change_and_faults_on_the_following_error(rec, nodes
     assert results[0].successful and values[0] == [0.5, 0.5], results[0].reason
 
 
+NOBODY_LISTENS = """
+import time, rclpy
+from sensor_msgs.msg import JointState
+from cfontsm_ros.nodes.controller import ControllerNode
+rclpy.init(args=[])
+node = ControllerNode()
+msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0])
+def fresh():
+    msg.header.stamp = node.get_clock().now().to_msg()
+    node._on_state(msg)
+fresh()
+print(node._enable())
+other = rclpy.create_node("listener")
+other.create_subscription(JointState, "motor_torque_cmd", lambda m: None, 1)
+end = time.monotonic() + 20
+while not node._pub_cmd.get_subscription_count() and time.monotonic() < end:
+    rclpy.spin_once(node, timeout_sec=0.02)
+fresh()
+print(node._enable())
+"""
+
+
+def test_no_enable_while_nothing_subscribes_to_the_commands():
+    """In a domain of its own, so the test recorder's subscription does not count."""
+    import subprocess
+    import sys
+
+    from cfontsm_ros.demo import ros_env
+
+    env = ros_env() | {"ROS_DOMAIN_ID": str((int(os.environ["ROS_DOMAIN_ID"]) + 50) % 100 + 1)}
+    p = subprocess.run([sys.executable, "-c", NOBODY_LISTENS], env=env, capture_output=True, text=True, timeout=60)
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith("(")]
+    assert lines == ["(False, 'not enabled: nothing subscribes to motor_torque_cmd yet')", "(True, 'running')"], p
+
+
 def test_bad_parameter_file_refuses_to_start(tmp_path):
     import subprocess
     import sys

@@ -212,6 +212,8 @@ class ControllerNode(Node):
         return stamp, q, dq, effort
 
     def _enable(self) -> tuple[bool, str]:
+        if not self._pub_cmd.get_subscription_count():  # torque to nobody: the following error would fault
+            return False, "not enabled: nothing subscribes to motor_torque_cmd yet"
         self._last_stamp = None  # a restarted publisher's stamps may start earlier
         try:
             q = self._measure(self.get_clock().now().nanoseconds * 1e-9, time.perf_counter())[1]
