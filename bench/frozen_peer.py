@@ -56,7 +56,7 @@ def main():
     gaps = []
     try:
         rec.spin_for(3.0)
-        enable_nodes(rec, nodes, heard_by=PLANT_STATUS[args.stack == "can"])
+        enable_nodes(rec, nodes, heard_by=PLANT_STATUS[args.stack])
         rec.spin_for(1.0)
         for _ in range(args.freezes):
             rec.decode()
@@ -70,7 +70,7 @@ def main():
             gaps.append(float(np.diff(st).max()) if st.size > 1 else args.hold + 1.5)  # none: all of it
             if args.stack == "can":  # with its commands gone stale the arm may fall past the velocity limit
                 rec.call("bridge/reset_fault", Trigger, Trigger.Request(), timeout=5.0)
-            enable_nodes(rec, nodes, heard_by=PLANT_STATUS[args.stack == "can"])
+            enable_nodes(rec, nodes, heard_by=PLANT_STATUS[args.stack])
             rec.spin_for(0.5)
     finally:
         stop_node(loop)

@@ -3,7 +3,7 @@
     python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0] [--pin]
 
 For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
-controller (autostart, cfontsm) as separate processes, and beside them a bare node with only a
+controller (cfontsm, enabled once sim_plant hears it) as separate processes, and beside them a bare node with only a
 steady timer at the same rate and the same executor, all at once on loopback. After
 ``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
 figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
@@ -23,7 +23,7 @@ import subprocess
 import sys
 import time
 
-from cfontsm_ros.demo import Recorder, ros_env, split_cpus, start_node, stop_node
+from cfontsm_ros.demo import PLANT_STATUS, Recorder, enable_nodes, ros_env, split_cpus, start_node, stop_node
 
 BARE = r'''
 import json, sys, time, signal
@@ -57,11 +57,12 @@ def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = F
     loop, rest = split_cpus(pin)  # this script (the recorder) goes with the rest
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
-    ctrl = start_node("controller", extra=extra + ["autostart:=true", f"cpu_affinity:={loop}"])
-    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
-                             json.dumps(loop)], env=ros_env(), stdout=subprocess.PIPE, text=True)
+    ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}"])
     rec = Recorder(record=False)
     try:
+        enable_nodes(rec, ["controller"], heard_by=PLANT_STATUS["sim"])
+        bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
+                                 json.dumps(loop)], env=ros_env(), stdout=subprocess.PIPE, text=True)
         rec.spin_for(seconds + 3, until=None)
         rec.spin_for(3.0, until=lambda: "controller: loop" in rec.diagnostics)
         c = dict(rec.diagnostics.get("controller: loop", {}))

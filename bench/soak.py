@@ -105,7 +105,7 @@ def main():
 
     try:
         enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60,
-                     heard_by=PLANT_STATUS[args.stack == "can"])
+                     heard_by=PLANT_STATUS[args.stack])
         t0 = time.monotonic()
         diag, faults, rss, steal = [], [], {}, []
         watch("first")

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import signal
 import sys
 from pathlib import Path
 
@@ -66,10 +65,11 @@ def _tune(args) -> int:
 
 
 def _demo(args) -> int:
-    from .demo import demo
+    from .demo import demo, stop_on_signals
 
-    demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
-         args.feedback, rate_hz=args.rate, record=args.record)
+    with stop_on_signals():  # Ctrl-C or SIGTERM: the nodes are stopped, then "interrupted"
+        demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
+             args.feedback, rate_hz=args.rate, record=args.record)
     return 0
 
 
@@ -128,7 +128,6 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     args.argv = argv
-    signal.signal(signal.SIGTERM, _interrupt)  # as Ctrl-C: the demo stops its nodes first
     try:
         return args.func(args)
     except KeyboardInterrupt:
@@ -137,10 +136,6 @@ def main(argv=None) -> int:
     except (ControlError, ValueError, KeyError, OSError, RuntimeError) as exc:
         print(f"cfontsm {args.command}: error: {exc}", file=sys.stderr)
         return 2
-
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@ the topics: RMSE per joint, loop statistics, a plot and optionally a JSON summar
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import random
@@ -94,6 +95,23 @@ def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
     return [bridge, emulator]
 
 
+_STOP: list = []  # signals seen under stop_on_signals()
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """SIGINT and SIGTERM only note the signal; :meth:`Recorder.spin_for` then raises
+    KeyboardInterrupt in plain Python (a raise from the handler itself could land inside rclpy
+    and come out as another error). A second signal changes nothing, so clean-up goes on."""
+    old = {s: signal.signal(s, lambda signum, frame: _STOP.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        _STOP.clear()
+
+
 class Recorder:
     """A node that records the demo's topics (stamps in s) and talks to the controller."""
 
@@ -107,7 +125,7 @@ class Recorder:
 
         from .nodes.common import STREAM_SUB
 
-        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C: KeyboardInterrupt, nodes stopped
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # signals: see stop_on_signals
         self.rclpy = rclpy
         self.node = Node("cfontsm_demo")
         self.data = {"joint_states": [], "motor_torque_cmd": [], "reference": []}
@@ -153,6 +171,8 @@ class Recorder:
     def spin_for(self, seconds: float, until=None) -> bool:
         end = time.monotonic() + seconds
         while time.monotonic() < end:
+            if _STOP:
+                raise KeyboardInterrupt
             self.rclpy.spin_once(self.node, timeout_sec=0.05)
             if until is not None and until():
                 return True
@@ -223,7 +243,7 @@ def plot_analysis(res: dict, out_dir, title: str) -> list:
     return plot_runs(Path(out_dir), title, {"controller": run})
 
 
-PLANT_STATUS = {False: "sim_plant: plant", True: "bridge: bus"}  # what takes the commands: sim, CAN
+PLANT_STATUS = {"sim": "sim_plant: plant", "can": "bridge: bus"}  # what takes the commands, per stack
 
 
 def wait_heard(rec: Recorder, status: str, timeout: float = 30.0, check=lambda: None) -> None:
@@ -299,7 +319,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
             _check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
         enable_nodes(rec, ["bridge", "controller"] if emulate else ["controller"],
-                     check=lambda: _check_alive(names, procs), heard_by=PLANT_STATUS[bool(emulate)])
+                     check=lambda: _check_alive(names, procs), heard_by=PLANT_STATUS["can" if emulate else "sim"])
         rec.decode()
         for v in rec.data.values():
             v.clear()
@@ -311,7 +331,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         rec.spin_for(duration - int(duration))
         rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
         diag = dict(rec.diagnostics.get("controller: loop", {}))
-        plant_diag = dict(rec.diagnostics.get(PLANT_STATUS[bool(emulate)], {}))
+        plant_diag = dict(rec.diagnostics.get(PLANT_STATUS["can" if emulate else "sim"], {}))
     finally:
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
         rec.close()

@@ -3,7 +3,7 @@
 import time
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import wait_heard
+from cfontsm_ros.demo import PLANT_STATUS, wait_heard
 
 CFG = config_dir()
 
@@ -20,7 +20,7 @@ def wait_for(rec, cond, timeout, what):
 
 def enable(rec, timeout=20.0):
     """Enable the controller once sim_plant hears its commands, retrying up to ``timeout`` s."""
-    wait_heard(rec, "sim_plant: plant")
+    wait_heard(rec, PLANT_STATUS["sim"])
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         ok, why = rec.enable(True)

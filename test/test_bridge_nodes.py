@@ -312,6 +312,11 @@ def test_use_sim_time_cannot_be_set_at_run_time(in_process):
     result = node.set_parameters([Parameter("use_sim_time", value=True)])[0]
     assert not result.successful and "use_sim_time" in result.reason, result
     assert not node.get_parameter("use_sim_time").value and not node.get_clock().ros_time_is_active
+    before = node.bridge.command_timeout
+    result = node.set_parameters_atomically([Parameter("command_timeout", value=0.5), Parameter("use_sim_time", value=True)])
+    assert not result.successful and node.bridge.command_timeout == before  # a refused set applies nothing
+    assert node.set_parameters([Parameter("command_timeout", value=0.5)])[0].successful
+    assert node.bridge.command_timeout == 0.5
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)

@@ -100,7 +100,7 @@ class Controller:
         old, self.gains = self.gains, gains
         try:
             self._apply_gains()
-        except ValueError:
+        except ValueError:  # only the operator bank can fail, first, and it swaps in whole or not at all
             self.gains = old
             raise
         self._neg_limit = -gains["torque_limit"]

@@ -24,7 +24,8 @@ from ..bridge import Bridge
 from ..can.cia402_drives import Cia402Drives
 from ..can.mit_drives import MitDrives
 from ..supervisor import LoopStats, Mode
-from .common import STEADY, STREAM_PUB, STREAM_SUB, declare_loop_parameters, descriptor, publish_diagnostics, run, status
+from .common import (STEADY, STREAM_PUB, STREAM_SUB, declare_loop_parameters, descriptor, loop_values,
+                     publish_diagnostics, run, status)
 from .recorder import start_recording
 from .hardware import declare_hardware
 
@@ -70,6 +71,7 @@ class BridgeNode(Node):
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
         self.add_on_set_parameters_callback(self._on_set)
+        self.add_post_set_parameters_callback(self._after_set)
 
         self.bridge = None
         self.bus = hw.open_bus()
@@ -121,14 +123,16 @@ class BridgeNode(Node):
             self.get_logger().warning("drive_timeout_ms is 0: if this process stalls, the drives keep the last torque")
 
     def _on_set(self, params) -> SetParametersResult:
+        """Validate the whole set; :meth:`_after_set` applies it only once it is accepted."""
         for prm in params:
             if prm.name == "use_sim_time" and prm.value:
                 return SetParametersResult(successful=False, reason=SIM_TIME)
-            if prm.name == "command_timeout":
-                if not 0 < prm.value <= 1.0:
-                    return SetParametersResult(successful=False, reason=f"command_timeout = {prm.value}: in (0, 1] s")
-                self.bridge.command_timeout = prm.value
+            if prm.name == "command_timeout" and not 0 < prm.value <= 1.0:
+                return SetParametersResult(successful=False, reason=f"command_timeout = {prm.value}: in (0, 1] s")
         return SetParametersResult(successful=True)
+
+    def _after_set(self, params) -> None:
+        self.bridge.command_timeout = self.get_parameter("command_timeout").value
 
     # -- inputs and services -----------------------------------------------------------------
     def _on_cmd(self, msg: JointState) -> None:
@@ -227,7 +231,7 @@ class BridgeNode(Node):
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
                       unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
                       internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
-                      saturated_cycles=b.saturated_cycles, **{k: f"{v:.4g}" for k, v in s.items()})
+                      saturated_cycles=b.saturated_cycles, **loop_values(s))
         statuses = [status(self, "bus", level, b.mode.value + (f": {b.cause}" if b.cause else ""), values)]
         for i, nid in enumerate(d.ids):
             age = now - d.received_at[i]

@@ -35,6 +35,11 @@ def descriptor(doc: str, low: float | None = None, high: float | None = None,
     return d
 
 
+def loop_values(summary: dict) -> dict:
+    """A :class:`LoopStats` summary as diagnostics values: floats to 4 digits, counts whole."""
+    return {k: f"{v:.4g}" if isinstance(v, float) else v for k, v in summary.items()}
+
+
 def status(node, name: str, level: str, message: str, values: dict) -> DiagnosticStatus:
     return DiagnosticStatus(level=LEVEL[level], name=f"{node.get_name()}: {name}", message=message,
                             hardware_id="cfontsm_ros",

@@ -28,7 +28,8 @@ from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
 from ..supervisor import JointMap, LoopStats, Mode, check_state, check_tracking
 from ..trajectory import BlendIn, Sinusoids, Spline
-from .common import STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import (STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, loop_values,
+                     publish_diagnostics, run, status)
 from .recorder import start_recording
 
 SIGNALS = ("e", "s", "N_hat")
@@ -76,8 +77,7 @@ class ControllerNode(Node):
                              constraints=spec.allowed()))
         self._check_all(self._values())  # a bad parameter file stops the node here
         self._kind = self.get_parameter("controller_type").value
-        self._ctrl = make_controller(self._kind, self._gains(self._kind, self._values()), self.n,
-                                     1.0 / self.rate_hz)
+        self._ctrl = self._make(self._kind, self._values())
         self._apply_loop_settings(self._values())
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
@@ -121,6 +121,9 @@ class ControllerNode(Node):
         values.update((prm.name, prm.value) for prm in changes)
         return values
 
+    def _make(self, kind: str, values: dict):
+        return make_controller(kind, self._gains(kind, values), self.n, 1.0 / self.rate_hz)
+
     def _gains(self, kind: str, values: dict) -> dict:
         prefix = kind + "."
         return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
@@ -150,9 +153,10 @@ class ControllerNode(Node):
         if "controller_type" not in changed and not any(n.startswith(kind + ".") for n in changed):
             return
         try:
-            trial = make_controller(kind, self._gains(kind, values), self.n, 1.0 / self.rate_hz)
+            trial = self._make(kind, values)
         except ValueError as exc:  # e.g. an operator that cannot be built for these orders
             raise ValueError(f"{kind} gains: {exc}") from None
+        self._trial = trial  # a switch of controller_type takes it as it is
         if self._mode == Mode.RUNNING and kind == self._kind:
             for spec in trial.GAINS:
                 if not spec.live and not np.array_equal(trial.gains[spec.name], self._ctrl.gains[spec.name]):
@@ -178,8 +182,7 @@ class ControllerNode(Node):
         values = self._values()
         self._apply_loop_settings(values)
         if values["controller_type"] != self._kind:
-            self._kind = values["controller_type"]
-            self._ctrl = make_controller(self._kind, self._gains(self._kind, values), self.n, 1.0 / self.rate_hz)
+            self._kind, self._ctrl = values["controller_type"], self._trial
         elif any(prm.name.startswith(self._kind + ".") for prm in params):
             self._ctrl.set_gains(self._gains(self._kind, values))
 
@@ -311,7 +314,7 @@ class ControllerNode(Node):
             level = "warn"
         values = dict(mode=self._mode.value, cause=self._cause, controller_type=self._kind,
                       target_rate_hz=f"{self.rate_hz:g}",
-                      **{k: f"{v:.4g}" if isinstance(v, float) else v for k, v in s.items()},
+                      **loop_values(s),
                       steady_time_s=f"{time.perf_counter():.6f}",  # when ticks were counted
                       input_age_ms=f"{self._age * 1e3:.2f}", saturated_ticks=self._saturated_ticks,
                       law_updates=self._updates)

@@ -52,11 +52,11 @@ class DriveEmulatorNode(Node):
             malformed_hz=p("fault.malformed_hz", 0.0, "malformed frames per second", 0.0, 10000.0),
             seed=p("fault.seed", 0, "random seed"))
         port = p("serve_port", 0, "serve the virtual bus on this loopback port (0: no)", 0, 65535)
-        if not p("allow_real_bus", False, "play the drives on a bus other than virtual, remote or vcan*"
+        if not p("allow_real_bus", False, "play the drives on a bus other than virtual or vcan*"
                  " (the hardware files name the arm's can0)") and not hw.is_test_bus():
             raise ValueError(f"parameter 'allow_real_bus' = false: drive_emulator would answer as drives "
                              f"{hw.node_ids} on {hw.interface}:{hw.channel}, where real drives may be; use "
-                             "can.interface virtual or remote or a vcan* channel, or allow_real_bus true "
+                             "can.interface virtual or a vcan* channel, or allow_real_bus true "
                              "on a bus with no drives")
         self.bus = hw.open_bus()
         self._server = None

@@ -33,9 +33,9 @@ class Hardware:
     drive_timeout_ms: int
 
     def is_test_bus(self) -> bool:
-        """Whether the bus is one made for tests: python-can ``virtual``, ``remote``
-        (python-can-remote) or a SocketCAN ``vcan*`` channel."""
-        return self.interface in ("virtual", "remote") or self.channel.startswith("vcan")
+        """Whether the bus is one made for tests: python-can ``virtual`` or a SocketCAN ``vcan*``
+        channel (not ``remote``: a python-can-remote server may relay a real bus)."""
+        return self.interface == "virtual" or self.channel.startswith("vcan")
 
     def open_bus(self) -> can.BusABC:
         kw = dict(interface=self.interface, channel=self.channel)

@@ -22,7 +22,8 @@ from std_srvs.srv import Trigger
 
 from ..plant import Actuator, Encoder, reference_arm
 from ..supervisor import JointMap, LoopStats
-from .common import STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, publish_diagnostics, run, status
+from .common import (STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, loop_values,
+                     publish_diagnostics, run, status)
 from .recorder import start_recording
 
 
@@ -151,7 +152,7 @@ class SimPlantNode(Node):
     def _diagnostics(self) -> None:
         s = self._stats.summary()
         level = "warn" if self._cause else "ok"
-        values = dict(target_rate_hz=f"{self.rate_hz:g}", **{k: f"{v:.4g}" if isinstance(v, float) else v for k, v in s.items()},
+        values = dict(target_rate_hz=f"{self.rate_hz:g}", **loop_values(s),
                       plant_steps=self._steps, steps_dropped=self._dropped, zero_torque_ticks=self._zero_ticks,
                       command=self._cause or "fresh",
                       saturated=bool(np.any(np.abs(self._applied) >= self.actuator.limit)))
