@@ -398,7 +398,9 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     stuck = emulator.cia402.drive_transition
     monkeypatch.setattr(emulator.cia402, "drive_transition",
                         lambda cur, cw, last: cur if cur is cia402.State.FAULT else stuck(cur, cw, last))
-    r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1))
+    # a window of 1.5 s (under an enable timeout of 3 s): "still within it" survives a stall of this VM
+    monkeypatch.setattr("cfontsm_ros.can.cia402_drives.RESET_WINDOW", 1.5)
+    r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1), enable_timeout=3.0)
     r.enable()
     r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
     assert r.bridge.reset_fault()[0]
@@ -409,8 +411,8 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     assert r.bridge.mode is Mode.RUNNING, r.bridge.cause        # still within the reset window
     assert not r.bridge.last_torque.any() and not r.emu.tau_motor.any(), r.emu.tau_motor
     assert "until every drive is enabled (7: fault)" in r.bridge.command_issue, r.bridge.command_issue
-    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
-    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 500 ms after the fault reset; before it: drive 7: EMCY 0x2310")
+    r.run(2.5, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 1500 ms after the fault reset; before it: drive 7: EMCY 0x2310")
     assert r.drives._cw[1] == cia402.DISABLE_VOLTAGE               # no more reset edges
 
 
