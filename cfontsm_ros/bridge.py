@@ -128,18 +128,21 @@ class Bridge:
             cause = self._check(now, s)
             if cause:
                 self.fault(cause)
-        torque = np.zeros(len(s.q))
         off = self._not_enabled() if self.mode is Mode.RUNNING else ""
-        if off and tau_joint is not None:   # one joint alone under torque is no safe state either
-            self.command_issue = f"zero torque until every drive is enabled ({off})"
-        elif self.mode is Mode.RUNNING and tau_joint is not None:
-            limited = np.clip(tau_joint, -self.torque_limit, self.torque_limit)
-            self.saturated = limited != tau_joint
-            self.saturated_cycles += bool(self.saturated.any())
-            torque = self.tr.torque_to_motor(limited)
-            if not np.isfinite(torque).all():  # cannot happen after check_command; never send it
-                self.fault(f"non-finite motor torque {torque.tolist()}")
-                torque = np.zeros(len(s.q))
+        if off and now - self._enabled_at > self.enable_timeout:
+            self.fault(f"drives not enabled {self.enable_timeout:g} s after enable ({off})")
+        torque = np.zeros(len(s.q))
+        if self.mode is Mode.RUNNING and tau_joint is not None:
+            if off:   # one joint alone under torque is no safe state either
+                self.command_issue = f"zero torque until every drive is enabled ({off})"
+            else:
+                limited = np.clip(tau_joint, -self.torque_limit, self.torque_limit)
+                self.saturated = limited != tau_joint
+                self.saturated_cycles += bool(self.saturated.any())
+                torque = self.tr.torque_to_motor(limited)
+                if not np.isfinite(torque).all():  # cannot happen after check_command; never send it
+                    self.fault(f"non-finite motor torque {torque.tolist()}")
+                    torque = np.zeros(len(s.q))
         self.zero_cycles += not torque.any()
         self.last_torque = torque
         d.send(torque, enable=self.mode is Mode.RUNNING)
@@ -170,14 +173,15 @@ class Bridge:
                 return f"{j[i]} velocity {s.dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
             if (outside := self._outside(s.q)):
                 return outside
-            if now - self._enabled_at > self.enable_timeout and (off := self._not_enabled()):
-                return f"drives not enabled {self.enable_timeout:g} s after enable ({off})"
         return ""
 
     def _not_enabled(self) -> str:
         """The drives that do not apply torque now, with their states; empty if none."""
         d = self.drives
-        return ", ".join(f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(d.enabled()) if not e)
+        enabled = d.enabled()
+        if all(enabled):  # every cycle while running: the usual case costs one pass
+            return ""
+        return ", ".join(f"{d.ids[i]}: {d.state(i)}" for i, e in enumerate(enabled) if not e)
 
     def _outside(self, q: np.ndarray) -> str:
         for i, name in enumerate(self.jmap.joints):
