@@ -246,6 +246,39 @@ def test_joint_trajectory_is_followed(rec, nodes):
         rec.node.destroy_publisher(pub)
 
 
+def test_bad_joint_trajectories_are_rejected_and_the_reference_goes_on(rec, nodes):
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    _, ctrl = start_loop(rec, nodes)
+    pub = rec.node.create_publisher(JointTrajectory, "controller/joint_trajectory", 10)
+    bad = [(["joint1", "joint2"], [math.nan, 0.0], Duration(sec=1)),     # non-finite position
+           (["joint1", "joint2"], [-0.8, 0.5], Duration(sec=0)),         # no time to get there
+           (["joint1", "wrist"], [-0.8, 0.5], Duration(sec=1))]          # a joint it does not have
+    try:
+        rec.spin_for(1.0)
+        clear(rec)
+        for _ in range(5):  # the subscription may take a moment to match
+            for names, pos, t in bad:
+                pub.publish(JointTrajectory(joint_names=names, points=[
+                    JointTrajectoryPoint(positions=pos, time_from_start=t)]))
+            rec.spin_for(0.1)
+        rec.spin_for(0.5)
+        d = diag(rec)
+        assert d["mode"] == "running", d
+        data = rec.decode()
+        ref = np.array([r[2] for r in data["reference"]])
+        cmds = np.array([c[2] for c in data["motor_torque_cmd"]])
+        assert np.isfinite(ref).all() and np.isfinite(cmds).all()
+        assert np.abs(np.diff(ref, axis=0)).max() < 0.01  # still the smooth built-in reference, rad
+    finally:
+        rec.node.destroy_publisher(pub)
+    assert stop_node(ctrl) == 0
+    out = ctrl.stdout.read()
+    for words in ("needs finite positions", "time_from_start must be > 0 s", "missing"):
+        assert "joint_trajectory rejected: " in out and words in out, out[-2000:]
+
+
 def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
     from rclpy.duration import Duration
     from sensor_msgs.msg import JointState
