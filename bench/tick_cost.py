@@ -5,7 +5,8 @@
 Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
 checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, and the whole
-``_tick()`` (which also publishes). Twice: hot (ticks back to back) and cold (sleeping one
+``_tick()`` (which also publishes), the latter also as this thread's CPU time (equal to the wall
+time unless the thread was preempted). Twice: hot (ticks back to back) and cold (sleeping one
 period before each tick, as the timer does, so other processes run in between). Prints
 p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target is compute
 p99 <= 100 µs (tick start to command ready: every part but the publishing).
@@ -23,7 +24,7 @@ from sensor_msgs.msg import JointState
 from cfontsm_ros.demo import ros_env
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 
-PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick")
+PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick", "tick CPU")
 REFERENCE_LOOPS = 200
 
 
@@ -69,9 +70,10 @@ def run(node, msg, ticks: int, sleep: float) -> dict:
         np.concatenate([node._ctrl.signals.get(s, node._zero) for s in SIGNALS]).tolist()
         f = pc()
         msg.header.stamp = node.get_clock().now().to_msg()
-        g = pc()
+        g, cpu = pc(), time.thread_time()
         node._tick()
-        out[k] = (b - a, c - b, d - c, e - d, f - e, pc() - g)
+        cpu, h = time.thread_time() - cpu, pc()
+        out[k] = (b - a, c - b, d - c, e - d, f - e, h - g, cpu)
     us = out[ticks // 10:] * 1e6
     return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(PARTS)}
 
@@ -85,6 +87,12 @@ def main():
     # the state fed in stands still while the reference moves: no following error to judge
     rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0"])
     node = ControllerNode()
+    # a listener on the commands, as the plant would be: the controller enables only then
+    listener = rclpy.create_node("tick_cost_listener")
+    listener.create_subscription(JointState, "motor_torque_cmd", lambda m: None, 1)
+    end = time.monotonic() + 10.0
+    while not node._pub_cmd.get_subscription_count() and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.02)
     msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])
     msg.header.stamp = node.get_clock().now().to_msg()
     node._latest, node._received = msg, time.perf_counter()
@@ -103,6 +111,7 @@ def main():
             print(f"  reference: plain Python, {REFERENCE_LOOPS} multiply-adds, no ROS")
         h, c = hot[part], cold[part]
         print(f"  {part:<11} {h[0]:8.1f} {h[1]:7.1f} {h[2]:7.1f}   {c[0]:8.1f} {c[1]:7.1f} {c[2]:7.1f}   {c[0] / h[0]:6.2f}x")
+    listener.destroy_node()
     node.destroy_node()
     rclpy.try_shutdown()
 
