@@ -6,10 +6,13 @@ Builds the ``controller`` node in this process (no other node, no timer), feeds 
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
 checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, and the whole
 ``_tick()`` (which also publishes), the latter also as this thread's CPU time (equal to the wall
-time unless the thread was preempted). Twice: hot (ticks back to back) and cold (sleeping one
-period before each tick, as the timer does, so other processes run in between). Prints
-p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target is compute
-p99 <= 100 µs (tick start to command ready: every part but the publishing).
+time unless the thread was preempted). Three times: hot (ticks back to back), spun (a busy
+wait of one period before each tick: the CPU never idles) and cold (sleeping one period before
+each tick, as the timer does: the CPU idles and other processes run in between). Spun against
+cold separates what waking from idle costs (on a VM, the vCPU halts) from what the tick
+costs. Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
+is compute p99 <= 100 µs (tick start to command ready: every part but the publishing). The
+plain-Python reference rows give this machine's floor under the same conditions.
 """
 
 from __future__ import annotations
@@ -35,13 +38,21 @@ def _fixed_work() -> float:
     return x
 
 
-def run_reference(ticks: int, sleep: float) -> dict:
+def pause(how: str, period: float) -> None:
+    if how == "cold":
+        time.sleep(period)
+    elif how == "spun":
+        end = time.perf_counter() + period
+        while time.perf_counter() < end:
+            pass
+
+
+def run_reference(ticks: int, how: str, period: float) -> dict:
     """The empty timing pair and the fixed work, timed as the tick's parts are."""
     pc = time.perf_counter
     out = np.empty((ticks, 2))
     for k in range(ticks):
-        if sleep:
-            time.sleep(sleep)
+        pause(how, period)
         a = pc()
         b = pc()
         _fixed_work()
@@ -50,24 +61,23 @@ def run_reference(ticks: int, sleep: float) -> dict:
     return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(("timing pair", "fixed work"))}
 
 
-def run(node, msg, ticks: int, sleep: float) -> dict:
+def run(node, msg, ticks: int, how: str, period: float) -> dict:
     pc = time.perf_counter
     out = np.empty((ticks, len(PARTS)))
     for k in range(ticks):
-        if sleep:
-            time.sleep(sleep)
+        pause(how, period)
         msg.header.stamp = node.get_clock().now().to_msg()
         node._latest, node._received = msg, pc()
         a = pc()
-        now_ns = node.get_clock().now().nanoseconds
+        now_ns = node._now_ns()
         b = pc()
         stamp, q, dq, applied = node._measure(now_ns * 1e-9, a)
         c = pc()
-        q_d, dq_d, ddq_d = node._reference.sample(a - node._t_enable)
+        q_d, dq_d, ddq_d = (x.tolist() for x in node._reference.sample(a - node._t_enable))
         d = pc()
         node._ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
-        np.concatenate([node._ctrl.signals.get(s, node._zero) for s in SIGNALS]).tolist()
+        [x for s in SIGNALS for x in node._ctrl.signals.get(s, node._zero)]
         f = pc()
         msg.header.stamp = node.get_clock().now().to_msg()
         g, cpu = pc(), time.thread_time()
@@ -84,8 +94,11 @@ def main():
     p.add_argument("--controller", default="cfontsm")
     args = p.parse_args()
     ros_env()
-    # the state fed in stands still while the reference moves: no following error to judge
-    rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0"])
+    # The state fed in stands still while the reference moves: no following error to judge.
+    # A state timeout of 1 s: a stall of this machine between feeding and ticking is not a fault
+    # here (the checks run the same code either way).
+    rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0",
+                     "-p", "state_timeout:=1.0"])
     node = ControllerNode()
     # a listener on the commands, as the plant would be: the controller enables only then
     listener = rclpy.create_node("tick_cost_listener")
@@ -100,17 +113,18 @@ def main():
     if not ok:
         raise SystemExit(why)
     node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in: steady state
-    hot = run(node, msg, args.ticks, 0.0) | run_reference(args.ticks, 0.0)
-    cold = run(node, msg, args.ticks, 1.0 / node.rate_hz) | run_reference(args.ticks, 1.0 / node.rate_hz)
+    period = 1.0 / node.rate_hz
+    res = {how: run(node, msg, args.ticks, how, period) | run_reference(args.ticks, how, period)
+           for how in ("hot", "spun", "cold")}
     if node._mode.value != "running":  # a faulted tick only publishes zero: its figures would mislead
         raise SystemExit(f"the controller left running: {node._cause}")
     print(f"controller {args.controller}, {args.ticks} ticks each; µs")
-    print(f"  {'part':<11} {'hot p50':>8} {'p90':>7} {'p99':>7}   {'cold p50':>8} {'p90':>7} {'p99':>7}   cold/hot p50")
-    for part in hot:
+    print(f"  {'part':<11}" + "".join(f" {how + ' p50':>9} {'p90':>6} {'p99':>6} " for how in res) + "  cold/hot p50")
+    for part in res["hot"]:
         if part == "timing pair":
             print(f"  reference: plain Python, {REFERENCE_LOOPS} multiply-adds, no ROS")
-        h, c = hot[part], cold[part]
-        print(f"  {part:<11} {h[0]:8.1f} {h[1]:7.1f} {h[2]:7.1f}   {c[0]:8.1f} {c[1]:7.1f} {c[2]:7.1f}   {c[0] / h[0]:6.2f}x")
+        row = "".join(f" {r[part][0]:9.1f} {r[part][1]:6.1f} {r[part][2]:6.1f} " for r in res.values())
+        print(f"  {part:<11}{row}  {res['cold'][part][0] / res['hot'][part][0]:6.2f}x")
     listener.destroy_node()
     node.destroy_node()
     rclpy.try_shutdown()

@@ -20,7 +20,7 @@ class Mode(enum.Enum):
 class JointMap:
     """Picks the configured joints out of a message's ``name`` list, by name, never by order.
 
-    The index is cached per distinct name list, so the per-tick cost is one fancy index.
+    The index is cached per distinct name list, so the per-tick cost is one comparison.
     """
 
     def __init__(self, joints):
@@ -29,9 +29,15 @@ class JointMap:
             raise ValueError(f"joints must be distinct names, got {self.joints}")
         self._names: tuple | None = None
         self._index: np.ndarray | None = None
+        self._order: tuple[int, ...] = ()
 
     def index(self, names) -> np.ndarray:
         """Indices of the configured joints in ``names``; ValueError naming what is missing."""
+        self.order(names)
+        return self._index
+
+    def order(self, names) -> tuple[int, ...]:
+        """As :meth:`index`, as a tuple of ints (for picking from plain sequences)."""
         names = tuple(names)
         if names != self._names:
             missing = [j for j in self.joints if j not in names]
@@ -39,15 +45,16 @@ class JointMap:
                 raise ValueError(f"joint(s) {missing} missing from {list(names)}")
             if len(set(names)) != len(names):
                 raise ValueError(f"duplicate joint names in {list(names)}")
-            self._index = np.array([names.index(j) for j in self.joints])
+            self._order = tuple(names.index(j) for j in self.joints)
+            self._index = np.array(self._order)
             self._names = names
-        return self._index
+        return self._order
 
 
 def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: float,
                 timeout: float, last_stamp: float | None, effort=()) -> tuple:
     """Validate one JointState; return ``(q, dq or None, effort or None)`` for the configured
-    joints (effort: the torque the drives report applied, N m).
+    joints, lists of floats (effort: the torque the drives report applied, N m).
 
     Raises ValueError with the cause: inconsistent lengths, missing joints, non-finite
     values, a stamp older than ``timeout`` s or in the future, or older than the last one.
@@ -56,7 +63,7 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
     if len(position) != n or len(velocity) not in (0, n) or len(effort) not in (0, n):
         raise ValueError(f"inconsistent lengths: {n} names, {len(position)} positions, "
                          f"{len(velocity)} velocities, {len(effort)} efforts")
-    idx = jmap.index(names)
+    order = jmap.order(names)
     age = now - stamp
     if not math.isfinite(stamp) or age > timeout:
         raise ValueError(f"joint state is stale: {age * 1e3:.1f} ms old (limit {timeout * 1e3:.0f} ms)")
@@ -64,24 +71,23 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
         raise ValueError(f"joint state stamp {-age * 1e3:.1f} ms in the future")
     if last_stamp is not None and stamp < last_stamp:
         raise ValueError(f"joint state stamp went back by {(last_stamp - stamp) * 1e3:.3f} ms")
-    fields = [(k, r) for k, r in (("position", position), ("velocity", velocity), ("effort", effort))
-              if len(r)]
-    v = np.array([r for _, r in fields], dtype=float)[:, idx]  # one conversion, one check
-    if not math.isfinite(v.sum()):
-        for (name, _), row in zip(fields, v):
-            if not np.isfinite(row).all():
-                raise ValueError(f"non-finite {name} {row.tolist()} for {jmap.joints}")
-    q = v[0]
-    dq = v[1] if len(velocity) else None
-    tau = v[-1] if len(effort) else None
+    # Plain Python: a message's arrays are a few floats, and numpy calls cost more here.
+    q = [float(position[i]) for i in order]
+    dq = [float(velocity[i]) for i in order] if len(velocity) else None
+    tau = [float(effort[i]) for i in order] if len(effort) else None
+    if not math.isfinite(sum(q) + (sum(dq) if dq else 0.0) + (sum(tau) if tau else 0.0)):
+        for name, row in (("position", q), ("velocity", dq), ("effort", tau)):  # which one
+            if row and not all(map(math.isfinite, row)):
+                raise ValueError(f"non-finite {name} {row} for {jmap.joints}")
     return q, dq, tau
 
 
-def check_tracking(joints, e: np.ndarray, limit: float) -> None:
-    """Following error: ValueError naming the joint when ``|e|`` (rad) exceeds ``limit`` on
-    any joint; ``limit`` 0 means none."""
-    if limit and not np.abs(e).max() <= limit:
-        j = int(np.argmax(np.abs(e)))
+def check_tracking(joints, e, limit: float) -> None:
+    """Following error: ValueError naming the joint when ``|e|`` (rad, one per joint) exceeds
+    ``limit`` on any joint; ``limit`` 0 means none."""
+    over = [j for j, x in enumerate(e) if not abs(x) <= limit] if limit else ()
+    if over:
+        j = over[0]
         raise ValueError(f"tracking error {e[j]:+.3f} rad on {joints[j]} over tracking_error_limit {limit:g} rad")
 
 

@@ -146,7 +146,7 @@ class BlendIn:
 
     def sample(self, t):
         q, dq, ddq = self.traj.sample(t)
-        if np.ndim(t) == 0 and t >= self.t0 + self.ramp:  # blended in: the trajectory itself
+        if isinstance(t, (float, int)) and t >= self.t0 + self.ramp:  # blended in: the trajectory
             return q, dq, ddq
         u = np.clip((np.asarray(t, float) - self.t0) / self.ramp, 0.0, 1.0)[..., None]
         w = u**3 * (10 - 15 * u + 6 * u**2)

@@ -23,6 +23,11 @@ clamped to ``torque_limit`` per joint and always finite: a non-finite input rais
 Torque law of the sliding-mode ones (ds = dde + v from the manifold, plant Mbar ddq + N = tau)::
 
     tau = N_hat + Mbar (ddq_d + v + K1 s + K2 sig(s)^gamma)   so that  ds = -K1 s - K2 sig(s)^gamma
+
+Inputs are checked with one numpy conversion; after that the laws loop over the joints in plain
+Python (lists of floats), with numpy only for the fractional operators' sums: on a few joints
+each numpy call costs about a microsecond, a float operation a few tens of nanoseconds, and the
+node runs this every millisecond (``bench/controller_cost.py``, ``bench/tick_cost.py``).
 """
 
 from __future__ import annotations
@@ -51,23 +56,31 @@ REACHING = (
 )
 
 
-def _vectors(names: tuple[str, ...], values: tuple, n: int) -> np.ndarray:
-    """Stack the per-joint inputs into a new (len(names), n) float array, all checked."""
-    try:
-        v = np.array(values, dtype=float)
-    except ValueError:
-        v = None
-    if v is None or v.shape != (len(names), n):
-        for name, x in zip(names, values):
-            shape = np.shape(x)
-            if shape != (n,):
-                raise ValueError(f"input '{name}' must have shape ({n},), got {shape}")
-        raise ValueError(f"inputs must be numbers, got {values!r}")
-    if not math.isfinite(v.sum()):  # one check for the usual case; overflow falls through
-        for name, row in zip(names, v):
-            if not np.isfinite(row).all():
-                raise NonFiniteInputError(name, row.tolist())
-    return v
+def _rows(names: tuple[str, ...], values: tuple, n: int) -> list[list[float]]:
+    """The per-joint inputs as len(names) lists of n floats, all checked."""
+    rows = None
+    if all(type(x) is list and len(x) == n for x in values):  # the node's case: no numpy call
+        try:
+            rows = [list(map(float, x)) for x in values]
+        except (TypeError, ValueError):
+            pass
+    if rows is None:
+        try:
+            v = np.array(values, dtype=float)
+        except (TypeError, ValueError):
+            v = None
+        if v is None or v.shape != (len(names), n):
+            for name, x in zip(names, values):
+                shape = np.shape(x)
+                if shape != (n,):
+                    raise ValueError(f"input '{name}' must have shape ({n},), got {shape}")
+            raise ValueError(f"inputs must be numbers, got {values!r}")
+        rows = v.tolist()
+    if not math.isfinite(sum(map(sum, rows))):  # one check for the usual case; overflow falls through
+        for name, row in zip(names, rows):
+            if not all(map(math.isfinite, row)):
+                raise NonFiniteInputError(name, row)
+    return rows
 
 
 class Controller:
@@ -84,9 +97,9 @@ class Controller:
         # Samples closer than half a period are not differenced; a 10-period gap restarts.
         self._diff = Differentiator(self.n, min_dt=0.5 * dt, max_gap=10.0 * dt)
         self.gains = validate(self.GAINS, gains, self.n)
-        self._neg_limit = -self.gains["torque_limit"]
         self._build()
         self._apply_gains()
+        self._set_limits()
         self.reset()
 
     def set_gains(self, values: Mapping) -> None:
@@ -103,39 +116,46 @@ class Controller:
         except ValueError:  # only the operator bank can fail, first, and it swaps in whole or not at all
             self.gains = old
             raise
-        self._neg_limit = -gains["torque_limit"]
+        self._set_limits()
+
+    def _set_limits(self) -> None:
+        self._high = self.gains["torque_limit"].tolist()
+        self._low = [-x for x in self._high]
 
     def reset(self) -> None:
         """Forget all history: derivatives, estimates, fractional memories, integrators."""
         self._diff.reset()
-        self._tau = np.zeros(self.n)
-        self.saturated = np.zeros(self.n, dtype=bool)
-        self.signals = {k: np.zeros(self.n) for k in self.SIGNALS}
+        self._tau = [0.0] * self.n
+        self.saturated = [False] * self.n
+        self.signals = {k: [0.0] * self.n for k in self.SIGNALS}
         self._reset()
 
     def update(self, t: float, q, q_d, dq_d, ddq_d, *, dq=None, tau_applied=None) -> np.ndarray:
-        """One control period; returns the clamped joint torque command (N m, new array)."""
+        """One control period; returns the clamped joint torque command (N m, new array).
+
+        Afterwards :attr:`saturated` (bools) and :attr:`signals` (lists of floats) describe it.
+        """
         if not math.isfinite(t):
             raise NonFiniteInputError("t", t)
         names, values = _INPUTS, (q, q_d, dq_d, ddq_d)
         if dq is not None or tau_applied is not None:
             names, values = _ALL_INPUTS, values + (
                 q if dq is None else dq, self._tau if tau_applied is None else tau_applied)
-        v = _vectors(names, values, self.n)
+        v = _rows(names, values, self.n)
         q, q_d, dq_d, ddq_d = v[0], v[1], v[2], v[3]
         if tau_applied is not None:
             self._tau = v[5]
         accepted = self._diff.update(float(t), q)
-        e = q_d - q
-        de = dq_d - (self._diff.dq if dq is None else v[4])
+        e = [a - b for a, b in zip(q_d, q)]
+        de = [a - b for a, b in zip(dq_d, self._diff.dq if dq is None else v[4])]
         raw = self._law(e, de, ddq_d, accepted)
-        if not math.isfinite(raw.sum()):  # before the clamp, which would make +-inf finite
-            raise NumericalFault(f"{self.name}: non-finite torque {raw.tolist()}; reset() needed")
-        tau = np.minimum(np.maximum(raw, self._neg_limit), self.gains["torque_limit"])
-        self.saturated = raw != tau
+        if not math.isfinite(sum(raw)):  # before the clamp, which would make +-inf finite
+            raise NumericalFault(f"{self.name}: non-finite torque {raw}; reset() needed")
+        tau = [lo if x < lo else hi if x > hi else x for x, lo, hi in zip(raw, self._low, self._high)]
+        self.saturated = [x != y for x, y in zip(raw, tau)]
         self.signals["e"], self.signals["de"] = e, de
         self._tau = tau
-        return tau.copy()
+        return np.array(tau)
 
     # Subclass hooks: _build makes the parts once, _apply_gains configures them from gains.
     def _build(self) -> None:
@@ -147,7 +167,8 @@ class Controller:
     def _reset(self) -> None:
         pass
 
-    def _law(self, e, de, ddq_d, accepted) -> np.ndarray:
+    def _law(self, e: list, de: list, ddq_d: list, accepted: bool) -> list:
+        """The unclamped torque per joint (N m) from the errors (rad, rad/s) and ddq_d."""
         raise NotImplementedError
 
 
@@ -161,15 +182,16 @@ class _TDEController(Controller):
 
     def _apply_gains(self) -> None:
         self._filter_rate = TimeDelayEstimator.filter_rate(self.gains["tde_cutoff_hz"])
+        self._mbar = self.gains["mbar"].tolist()
 
     def _reset(self) -> None:
         self._tde.reset()
         self._estimated = False
 
-    def _estimate(self, accepted: bool) -> np.ndarray:
+    def _estimate(self, accepted: bool) -> list:
         d = self._diff
         if accepted and d.count == 3:
-            self._tde.update(self.gains["mbar"], self._tau, d.ddq, d.spacing, self._filter_rate,
+            self._tde.update(self._mbar, self._tau, d.ddq, d.spacing, self._filter_rate,
                              first=not self._estimated)
             self._estimated = True
         self.signals["N_hat"] = self._tde.n_hat
@@ -194,18 +216,19 @@ class _SlidingModeTDC(_TDEController):
     def _apply_gains(self) -> None:
         self._manifold.set_gains(**self._terms())
         super()._apply_gains()
+        g = self.gains
+        self._reaching = list(zip(*(g[k].tolist() for k in ("mbar", "k1", "k2", "gamma"))))
 
     def _reset(self) -> None:
         self._manifold.reset()
         super()._reset()
 
     def _law(self, e, de, ddq_d, accepted):
-        g = self.gains
         n_hat = self._estimate(accepted)
         s, v = self._manifold.update(e, de)
         self.signals["s"] = s
-        u = ddq_d + v + reaching_term(s, g["k1"], g["k2"], g["gamma"])
-        return n_hat + g["mbar"] * u
+        return [nh + mbar * (a + vj + reaching_term(sj, k1, k2, gamma))
+                for nh, a, vj, sj, (mbar, k1, k2, gamma) in zip(n_hat, ddq_d, v, s, self._reaching)]
 
 
 class CFONTSM(_SlidingModeTDC):
@@ -271,9 +294,14 @@ class TDCPD(_TDEController):
         TDE_CUTOFF, TORQUE_LIMIT,
     )
 
-    def _law(self, e, de, ddq_d, accepted):
+    def _apply_gains(self) -> None:
+        super()._apply_gains()
         g = self.gains
-        return self._estimate(accepted) + g["mbar"] * (ddq_d + g["kd"] * de + g["kp"] * e)
+        self._pd = list(zip(*(g[k].tolist() for k in ("mbar", "kp", "kd"))))
+
+    def _law(self, e, de, ddq_d, accepted):
+        return [nh + mbar * (a + kd * d + kp * x)
+                for nh, a, d, x, (mbar, kp, kd) in zip(self._estimate(accepted), ddq_d, de, e, self._pd)]
 
 
 class PID(Controller):
@@ -294,16 +322,28 @@ class PID(Controller):
     )
     SIGNALS = ("e", "de", "i_term")
 
+    def _apply_gains(self) -> None:
+        g = self.gains
+        self._pid = list(zip(*(g[k].tolist() for k in ("kp", "ki", "kd", "i_clamp"))))
+
     def _reset(self) -> None:
-        self._i = np.zeros(self.n)
+        self._i = [0.0] * self.n
 
     def _law(self, e, de, ddq_d, accepted):
-        g = self.gains
-        winding = self.saturated & (np.sign(e) == np.sign(self._tau))
-        i = np.where(winding, self._i, self._i + g["ki"] * e * self.dt)
-        self._i = np.clip(i, -g["i_clamp"], g["i_clamp"])
-        self.signals["i_term"] = self._i
-        return g["kp"] * e + self._i + g["kd"] * de
+        i_new, tau = [], []
+        for x, d, i, saturated, last, (kp, ki, kd, i_clamp) in zip(
+                e, de, self._i, self.saturated, self._tau, self._pid):
+            if not (saturated and _sign(x) == _sign(last)):  # integrate unless winding up
+                i += ki * x * self.dt
+            i = min(max(i, -i_clamp), i_clamp)
+            i_new.append(i)
+            tau.append(kp * x + i + kd * d)
+        self._i = self.signals["i_term"] = i_new
+        return tau
+
+
+def _sign(x: float) -> int:
+    return (x > 0.0) - (x < 0.0)
 
 
 CONTROLLERS: dict[str, type[Controller]] = {

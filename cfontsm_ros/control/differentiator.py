@@ -13,11 +13,13 @@ Samples may arrive unevenly, twice, late or not at all. The rules, so nothing bl
 
 from __future__ import annotations
 
-import numpy as np
-
 
 class Differentiator:
-    """Divided differences of n joint positions with per-sample time stamps."""
+    """Divided differences of n joint positions with per-sample time stamps.
+
+    Positions in, :attr:`dq` and :attr:`ddq` out as lists of floats: for a few joints a loop in
+    plain Python costs less than the numpy calls it would take.
+    """
 
     def __init__(self, n: int, min_dt: float, max_gap: float):
         if not 0 < min_dt < max_gap:
@@ -26,15 +28,16 @@ class Differentiator:
         self.reset()
 
     def reset(self) -> None:
-        self.dq = np.zeros(self.n)
-        self.ddq = np.zeros(self.n)
+        self.dq = [0.0] * self.n
+        self.ddq = [0.0] * self.n
         self.count = 0  # accepted samples since the last restart, capped at 3
         self.spacing = 0.0  # s between the last two accepted samples
         self._t = self._t_prev = 0.0  # stamps of the newest and the previous accepted sample
         self._q = self.dq
 
-    def update(self, t: float, q: np.ndarray) -> bool:
-        """Offer a sample (q is kept, not copied); True when accepted and estimates changed."""
+    def update(self, t: float, q) -> bool:
+        """Offer a sample (n floats, rad; kept, not copied); True when accepted and the
+        estimates changed."""
         if self.count:
             gap = t - self._t
             if gap < self.min_dt:
@@ -43,10 +46,11 @@ class Differentiator:
                 self.reset()
         if self.count:
             spacing = t - self._t
-            v = (q - self._q) / spacing
+            v = [(a - b) / spacing for a, b in zip(q, self._q)]
             if self.count >= 2:
                 # second divided difference: (v21 - v10) / ((t2 - t0) / 2)
-                self.ddq = (v - self.dq) * (2.0 / (t - self._t_prev))
+                k = 2.0 / (t - self._t_prev)
+                self.ddq = [(a - b) * k for a, b in zip(v, self.dq)]
             self.dq, self.spacing = v, spacing
         self._t_prev, self._t, self._q = self._t, t, q
         self.count = min(self.count + 1, 3)

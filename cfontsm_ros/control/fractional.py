@@ -120,8 +120,18 @@ class GrunwaldLetnikov:
         orders = np.atleast_1d(np.asarray(orders, dtype=float))
         self.n = orders.size
         self._r = np.exp(-_grid(self.window, self.tol, self.horizon)[0])
-        # State per signal: [x leaving the window | window, oldest..newest | tail modes z_i].
-        self._state = np.zeros((self.n, 1 + self.window + self._r.size))
+        n, nw, m = self.n, self.window, self._r.size
+        # One flat state, laid out so that a step is five numpy calls on contiguous memory
+        # (on a few signals each costs about a microsecond, strided or broadcast ones twice
+        # that): [x leaving the window (n) | the window, oldest..newest, n per sample |
+        # the tail modes z_i, m per signal].
+        self._state = st = np.zeros(n + nw * n + n * m)
+        self._shift_to, self._shift_from = st[:nw * n], st[n:n + nw * n]
+        self._newest, self._leaving = st[nw * n:n + nw * n], st[:n, None]
+        self._modes = st[n + nw * n:].reshape(n, m)
+        self._rates = np.tile(self._r, (n, 1))
+        self._out = np.zeros(2 * n)
+        self._out_rows = self._out.reshape(2, n)
         self.set_orders(orders)
         self.rate = np.zeros(self.n)
 
@@ -133,8 +143,8 @@ class GrunwaldLetnikov:
         for a in orders:
             if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
                 raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
-        nw = self.window
-        coef = np.zeros((self.n, 2, self._state.shape[1]))
+        n, nw, m = self.n, self.window, self._r.size
+        coef = np.zeros((self.n, 2, 1 + nw + m))
         for i, a in enumerate(orders):
             r, c = _tail(float(a), nw, self.tol, self.horizon)
             cw = c * r**nw  # tail starts at j = window: z_i = sum_m r_i^m x_{k-window-m}
@@ -150,7 +160,13 @@ class GrunwaldLetnikov:
             coef[i, 1, nw + 1:] = cw * (r - 1.0)
             coef[i, 0] *= scale[i] * self.dt ** -a
             coef[i, 1] *= scale[i] * self.dt ** (-a - 1.0)
-        self.orders, self._coef = orders, coef  # only once every order's tail is built
+        # Rows: outputs, then rates. Signal i's columns in the flat state: its x_out, its
+        # entry of each window sample, its modes (dense: the cost grows as n^2, fine for a few).
+        matrix = np.zeros((2 * n, self._state.size))
+        for i in range(n):
+            cols = np.concatenate(([i], n + i + n * np.arange(nw), n + nw * n + i * m + np.arange(m)))
+            matrix[i, cols], matrix[n + i, cols] = coef[i, 0], coef[i, 1]
+        self.orders, self._coef = orders, matrix  # only once every order's tail is built
 
     def reset(self) -> None:
         """Forget the history (the signal is taken as zero before the next sample)."""
@@ -159,20 +175,19 @@ class GrunwaldLetnikov:
 
     def step(self, x) -> np.ndarray:
         """Take one sample per signal (shape (n,)); return the operator's output (new array)."""
-        out = self.step_with_rate(x)
-        self.rate = out[:, 1]
-        return out[:, 0]
+        y, rate = self.step_with_rate(x)
+        self.rate = np.array(rate)
+        return np.array(y)
 
-    def step_with_rate(self, x) -> np.ndarray:
-        """As :meth:`step`, returning shape (n, 2): the output and its rate per signal."""
-        st, nw = self._state, self.window
-        st[:, :nw] = st[:, 1:nw + 1]  # oldest sample moves to the x_out slot
-        st[:, nw] = x
-        out = np.matmul(self._coef, st[:, :, None])
-        z = st[:, nw + 1:]
-        z *= self._r
-        z += st[:, :1]
-        return out[:, :, 0]
+    def step_with_rate(self, x) -> list:
+        """As :meth:`step`, returning ``[outputs, rates]``, two lists of n floats (what a
+        per-joint loop in plain Python reads fastest)."""
+        self._shift_to[:] = self._shift_from  # the oldest sample moves to the x_out slot
+        self._newest[:] = x
+        np.dot(self._coef, self._state, out=self._out)
+        self._modes *= self._rates
+        self._modes += self._leaving
+        return self._out_rows.tolist()
 
 
 def _check_order(order):

@@ -20,18 +20,24 @@ exponents b apply to samples from then on (the stored history of ``sig(e)^b`` is
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .fractional import GrunwaldLetnikov
 
 
-def sig(x: np.ndarray, b) -> np.ndarray:
-    """``|x|^b sign(x)``, element-wise."""
-    return np.copysign(np.abs(x) ** b, x)
+def sig(x: float, b: float) -> float:
+    """``|x|^b sign(x)`` of one number."""
+    return math.copysign(abs(x) ** b, x)
 
 
 class Manifold:
-    """One bank of fractional operators for both terms of all n joints."""
+    """One bank of fractional operators for both terms of all n joints.
+
+    Per-joint sequences of floats in, lists of floats out (a loop over a few joints in plain
+    Python; the bank's sums are numpy).
+    """
 
     def __init__(self, n: int, dt: float, *, a1=None, l1=None, b1=None,
                  a2=None, l2=None, b2=None):
@@ -41,7 +47,7 @@ class Manifold:
         if not (self._derivative or self._integral):
             raise ValueError("a manifold needs a derivative term, an integral term or both")
         self._bank = GrunwaldLetnikov(self._orders(l1, l2), dt)
-        self._joint = np.tile(np.arange(n), self._bank.n // n)  # joint of each operator input
+        self._joint = [k % n for k in range(self._bank.n)]  # joint of each operator input
         self._e0 = None
         self.set_gains(a1=a1, l1=l1, b1=b1, a2=a2, l2=l2, b2=b2)
 
@@ -55,26 +61,28 @@ class Manifold:
                            [np.asarray(a2, float)] * self._integral)
         self._bank.set_orders(self._orders(l1, l2), scale=a)
         self._b = np.concatenate([np.asarray(b1, float)] * self._derivative +
-                                 [np.asarray(b2, float)] * self._integral)
+                                 [np.asarray(b2, float)] * self._integral).tolist()
         self._set_offset()
 
     def _set_offset(self) -> None:
         """Caputo offset ``sig(e_0)^b1`` on the derivative inputs, zero on the integral ones."""
-        self._offset = np.zeros(self._bank.n)
+        self._offset = [0.0] * self._bank.n
         if self._derivative and self._e0 is not None:
-            self._offset[:self.n] = sig(self._e0, self._b[:self.n])
+            self._offset[:self.n] = [sig(e, b) for e, b in zip(self._e0, self._b)]
+        self._inputs = list(zip(self._joint, self._b, self._offset))
 
     def reset(self) -> None:
         self._bank.reset()
         self._e0 = None
 
-    def update(self, e: np.ndarray, de: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def update(self, e, de) -> tuple[list, list]:
         """Advance one period; return ``(s, v)`` with ``ds = dde + v`` (rad/s, rad/s^2)."""
-        n = self.n
         if self._e0 is None:
-            self._e0 = e.copy()
+            self._e0 = list(e)
             self._set_offset()
-        out = self._bank.step_with_rate(sig(e[self._joint], self._b) - self._offset)
+        y, rate = self._bank.step_with_rate([sig(e[j], b) - off for j, b, off in self._inputs])
         if self._derivative and self._integral:
-            out = out[:n] + out[n:]
-        return de + out[:, 0], out[:, 1]
+            n = self.n
+            y = [a + b for a, b in zip(y[:n], y[n:])]
+            rate = [a + b for a, b in zip(rate[:n], rate[n:])]
+        return [d + x for d, x in zip(de, y)], rate

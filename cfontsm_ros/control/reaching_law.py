@@ -12,8 +12,9 @@ import numpy as np
 from .manifold import sig
 
 
-def reaching_term(s: np.ndarray, k1: np.ndarray, k2: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-    """``K1 s + K2 sig(s)^gamma``: what the control adds so that ``ds`` follows the law."""
+def reaching_term(s: float, k1: float, k2: float, gamma: float) -> float:
+    """``K1 s + K2 sig(s)^gamma`` of one joint: what the control adds so that ``ds``
+    follows the law."""
     return k1 * s + k2 * sig(s, gamma)
 
 

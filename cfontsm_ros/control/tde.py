@@ -15,38 +15,43 @@ filter acts on the whole estimate, so torque and acceleration stay aligned in ti
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
 class TimeDelayEstimator:
-    """TDE of N per joint, updated when a new position sample was accepted, else held."""
+    """TDE of N per joint, updated when a new position sample was accepted, else held.
+
+    Per-joint sequences in, :attr:`n_hat` a list of floats (N m).
+    """
 
     def __init__(self, n: int):
-        self.n_hat = np.zeros(n)
+        self.n = n
+        self.reset()
         self._gain_for = (None, None)  # (rate, sample_dt) the cached filter gain is for
 
     def reset(self) -> None:
-        self.n_hat = np.zeros(self.n_hat.size)
+        self.n_hat = [0.0] * self.n
 
     @staticmethod
-    def filter_rate(cutoff_hz: np.ndarray) -> np.ndarray:
+    def filter_rate(cutoff_hz) -> list:
         """``2 pi cutoff`` in rad/s per joint, infinite (no filter) where the cutoff is 0."""
-        return np.where(cutoff_hz > 0.0, 2.0 * np.pi * cutoff_hz, np.inf)
+        return [2.0 * math.pi * c if c > 0.0 else math.inf for c in np.asarray(cutoff_hz, float).tolist()]
 
-    def update(self, mbar: np.ndarray, tau_applied: np.ndarray, ddq: np.ndarray,
-               sample_dt: float, rate: np.ndarray, first: bool) -> np.ndarray:
+    def update(self, mbar, tau_applied, ddq, sample_dt: float, rate, first: bool) -> list:
         """New estimate from the last applied torque and ``ddq``; ``first`` skips the filter.
 
         ``rate`` comes from :meth:`filter_rate`; the filter gain over ``sample_dt`` seconds is
         ``1 - exp(-rate sample_dt)``.
         """
-        raw = tau_applied - mbar * ddq
+        raw = [t - m * a for m, t, a in zip(mbar, tau_applied, ddq)]
         if first:
             self.n_hat = raw
         else:
             r, dt = self._gain_for
             if r is not rate or abs(sample_dt - dt) > 1e-9:  # stamps usually come evenly
-                self._gain = -np.expm1(-rate * sample_dt)
+                self._gain = [-math.expm1(-w * sample_dt) for w in rate]
                 self._gain_for = (rate, sample_dt)
-            self.n_hat = self.n_hat + self._gain * (raw - self.n_hat)
+            self.n_hat = [n + g * (x - n) for n, g, x in zip(self.n_hat, self._gain, raw)]
         return self.n_hat

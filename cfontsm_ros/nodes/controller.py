@@ -14,9 +14,9 @@ import math
 import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool
@@ -104,6 +104,7 @@ class ControllerNode(Node):
         self.create_service(SetBool, "~/enable", self._on_enable)
         self._cmd = JointState(name=self.joints)
         self._ref = JointState(name=self.joints)
+        self._stamp = self._cmd.header.stamp = self._ref.header.stamp = Time()  # set per tick
         self._state = Float64MultiArray()
         self._state.layout.dim = [
             MultiArrayDimension(label="signal:" + ",".join(SIGNALS), size=len(SIGNALS), stride=len(SIGNALS) * self.n),
@@ -219,7 +220,7 @@ class ControllerNode(Node):
             return False, "not enabled: nothing subscribes to motor_torque_cmd yet"
         self._last_stamp = None  # a restarted publisher's stamps may start earlier
         try:
-            q = self._measure(self.get_clock().now().nanoseconds * 1e-9, time.perf_counter())[1]
+            q = self._measure(self._now_ns() * 1e-9, time.perf_counter())[1]
         except ValueError as exc:
             return False, f"not enabled: {exc}"
         values = self._values()
@@ -267,9 +268,15 @@ class ControllerNode(Node):
         self._mode, self._cause = Mode.FAULT, cause
         self.get_logger().error(f"FAULT, zero torque until ~/enable: {cause}")
 
+    def _now_ns(self) -> int:
+        """ROS time (ns): the system clock's (2 µs sooner than rclpy's Clock.now) unless
+        ``use_sim_time`` made it ROS time."""
+        clock = self.get_clock()
+        return clock.now().nanoseconds if clock.ros_time_is_active else time.time_ns()
+
     def _tick(self) -> None:
         start = time.perf_counter()
-        now_ns = self.get_clock().now().nanoseconds
+        now_ns = self._now_ns()
         tau, latency = self._zero, math.nan
         ctrl = self._ctrl
         if self._mode == Mode.RUNNING:
@@ -277,7 +284,7 @@ class ControllerNode(Node):
                 # applied: the torque the drives report for the sample, TDE's tau(t - L) (None: our own)
                 stamp, q, dq, applied = self._measure(now_ns * 1e-9, start)
                 t = start - self._t_enable
-                q_d, dq_d, ddq_d = self._reference.sample(t)
+                q_d, dq_d, ddq_d = (x.tolist() for x in self._reference.sample(t))  # lists: no numpy in update
                 # The law's memories count periods: after a late tick, advance them over the
                 # periods that passed (inputs held, up to 5), so controller time stays wall time.
                 due = int(t * self.rate_hz) + 1 - self._periods  # ticks due by now, this one included
@@ -289,20 +296,21 @@ class ControllerNode(Node):
                 tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
                 sig = ctrl.signals
                 check_tracking(self.joints, sig["e"], self._error_limit)
-                self._saturated_ticks += bool(ctrl.saturated.any())
-                self._ref.position, self._ref.velocity, self._ref.effort = q_d.tolist(), dq_d.tolist(), ddq_d.tolist()
-                self._state.data = np.concatenate([sig.get(k, self._zero) for k in SIGNALS]).tolist()
+                self._saturated_ticks += any(ctrl.saturated)
+                self._ref.position, self._ref.velocity, self._ref.effort = q_d, dq_d, ddq_d
+                self._state.data = [x for k in SIGNALS for x in sig.get(k, self._zero)]
                 latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
                 tau = self._zero
+            except ArithmeticError as exc:  # not expected of checked inputs: a bug, ended safely
+                self._fault(f"internal error, {type(exc).__name__}: {exc}")
+                tau = self._zero
         ready = time.perf_counter()
-        stamp_msg = Time(nanoseconds=now_ns).to_msg()
-        self._cmd.header.stamp = stamp_msg
+        self._stamp.sec, self._stamp.nanosec = divmod(now_ns, 1_000_000_000)
         self._cmd.effort = tau
         self._pub_cmd.publish(self._cmd)
         if tau is not self._zero:
-            self._ref.header.stamp = stamp_msg
             self._pub_ref.publish(self._ref)
             self._pub_state.publish(self._state)
         self._stats.tick(start, ready, time.perf_counter(), latency)
@@ -326,7 +334,7 @@ class ControllerNode(Node):
         self._mode = Mode.DISABLED
         self._cmd.effort = self._zero
         for _ in range(5):
-            self._cmd.header.stamp = self.get_clock().now().to_msg()
+            self._stamp.sec, self._stamp.nanosec = divmod(self._now_ns(), 1_000_000_000)
             self._pub_cmd.publish(self._cmd)
             time.sleep(0.01)  # the last one leaves before the context goes
 
