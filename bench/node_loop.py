@@ -8,11 +8,15 @@ steady timer at the same rate and the same executor, all at once on loopback. Af
 ``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
 figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
 p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
-ratio of the controller's p99 period deviation to the bare timer's. Targets: rate >= 99 % of
-nominal; deviation ratio <= 1.25; compute p99 <= 100 µs. ``--priority N`` runs all three
+ratio of the controller's p99 period deviation to the bare timer's. The bare timer's callback
+also times, as the controller times its compute, nothing (two clock reads) and a fixed piece of
+plain Python (200 multiply-adds, the tick_cost reference): this machine's floor for compute p99
+under the same load in the same run. Targets: rate >= 99 % of nominal; deviation ratio <= 1.25;
+compute p99 <= 100 µs. ``--priority N`` runs all three
 executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``). ``--pin`` gives the
 controller and the bare timer the last CPU (``cpu_affinity``, every thread) and sim_plant and
-this script the others, as a real-time PC would give the loop a core of its own.
+this script the others, as a real-time PC would give the loop a core of its own. The
+controller runs with a 50 ms ``state_timeout``, as the demo does (see the README).
 """
 
 from __future__ import annotations
@@ -36,8 +40,19 @@ rate, kind, seconds, priority = float(sys.argv[1]), sys.argv[2], float(sys.argv[
 cpus = json.loads(sys.argv[5])
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = Node("bare_timer")
-stamps = []
-node.create_timer(1.0 / rate, lambda: stamps.append(time.perf_counter()), clock=STEADY)
+stamps, empty, fixed = [], [], []
+pc = time.perf_counter
+def tick():
+    a = pc()
+    stamps.append(a)
+    b = pc()
+    c = pc()
+    x = 0.0
+    for i in range(200):
+        x += i * 0.5
+    fixed.append(pc() - c)
+    empty.append(b - a)
+node.create_timer(1.0 / rate, tick, clock=STEADY)
 ex = make_executor(kind)
 set_cpu_affinity(node, cpus)
 set_thread_priority(node, priority)
@@ -47,9 +62,12 @@ while time.monotonic() < end:
     ex.spin_once(timeout_sec=0.1)
 p = np.diff(np.array(stamps[int(rate):]))  # skip the first second
 nominal = 1.0 / rate
+us = lambda v, q: float(np.percentile(np.array(v[int(rate):]), q) * 1e6)
 print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.percentile(p, 50) * 1e3),
                   "period_p99_ms": float(np.percentile(p, 99) * 1e3), "period_max_ms": float(p.max() * 1e3),
-                  "period_dev_p99_us": float(np.percentile(np.abs(p - nominal), 99) * 1e6)}))
+                  "period_dev_p99_us": float(np.percentile(np.abs(p - nominal), 99) * 1e6),
+                  "empty_p50_us": us(empty, 50), "empty_p99_us": us(empty, 99),
+                  "fixed_p50_us": us(fixed, 50), "fixed_p99_us": us(fixed, 99)}))
 '''
 
 
@@ -57,7 +75,9 @@ def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = F
     loop, rest = split_cpus(pin)  # this script (the recorder) goes with the rest
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
-    ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}"])
+    # 50 ms state timeout, as the demo: this VM stalls a process for over 20 ms now and then, and
+    # a faulted controller's compute is no longer the law's
+    ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05"])
     rec = Recorder(record=False)
     try:
         enable_nodes(rec, ["controller"], heard_by=PLANT_STATUS["sim"])
@@ -97,9 +117,12 @@ def main():
         print(f"  controller compute p50/p99 {float(c.get('compute_p50_us', 'nan')):.1f} / "
               f"{float(c.get('compute_p99_us', 'nan')):.1f} µs (target p99 <= 100), whole tick p99 "
               f"{float(c.get('tick_p99_us', 'nan')):.1f} µs, overruns {c.get('overruns')} of {c.get('ticks')}")
+        print(f"  bare timer's floor p50/p99: nothing {b['empty_p50_us']:.1f} / {b['empty_p99_us']:.1f} µs, "
+              f"200 multiply-adds {b['fixed_p50_us']:.1f} / {b['fixed_p99_us']:.1f} µs")
         print(f"  JointState-to-command latency p50/p99 {float(c.get('latency_p50_ms', 'nan')):.3f} / "
               f"{float(c.get('latency_p99_ms', 'nan')):.3f} ms")
-        print(f"  rate {float(c.get('rate_hz', 'nan')) / args.rate * 100:.2f} % of nominal (target >= 99 %);"
+        print(f"  rate {float(c.get('rate_hz', 'nan')) / args.rate * 100:.2f} % of nominal (target >= 99 %; "
+              f"bare timer {b['rate_hz'] / args.rate * 100:.2f} %);"
               f" p99 period deviation {dev:.2f} x the bare timer's (target <= 1.25)")
         time.sleep(1.0)
 

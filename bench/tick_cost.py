@@ -4,8 +4,8 @@
 
 Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
-checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, and the whole
-``_tick()`` (which also publishes), the latter also as this thread's CPU time (equal to the wall
+checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, these five
+together (``compute``, as the node's diagnostics count it), and the whole ``_tick()`` (which also publishes), the latter also as this thread's CPU time (equal to the wall
 time unless the thread was preempted). Three times: hot (ticks back to back), spun (a busy
 wait of one period before each tick: the CPU never idles) and cold (sleeping one period before
 each tick, as the timer does: the CPU idles and other processes run in between). Spun against
@@ -27,7 +27,7 @@ from sensor_msgs.msg import JointState
 from cfontsm_ros.demo import ros_env
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 
-PARTS = ("clock", "measure", "reference", "update", "state row", "whole tick", "tick CPU")
+PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "whole tick", "tick CPU")
 REFERENCE_LOOPS = 200
 
 
@@ -83,7 +83,7 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
         g, cpu = pc(), time.thread_time()
         node._tick()
         cpu, h = time.thread_time() - cpu, pc()
-        out[k] = (b - a, c - b, d - c, e - d, f - e, h - g, cpu)
+        out[k] = (b - a, c - b, d - c, e - d, f - e, f - a, h - g, cpu)
     us = out[ticks // 10:] * 1e6
     return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(PARTS)}
 

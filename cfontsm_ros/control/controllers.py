@@ -24,10 +24,11 @@ Torque law of the sliding-mode ones (ds = dde + v from the manifold, plant Mbar 
 
     tau = N_hat + Mbar (ddq_d + v + K1 s + K2 sig(s)^gamma)   so that  ds = -K1 s - K2 sig(s)^gamma
 
-Inputs are checked with one numpy conversion; after that the laws loop over the joints in plain
-Python (lists of floats), with numpy only for the fractional operators' sums: on a few joints
-each numpy call costs about a microsecond, a float operation a few tens of nanoseconds, and the
-node runs this every millisecond (``bench/controller_cost.py``, ``bench/tick_cost.py``).
+Inside, the laws loop over the joints in plain Python on lists of floats, with numpy only for
+the fractional operators' sums: on a few joints a numpy call costs about a microsecond and a
+float operation a few tens of nanoseconds, and the node runs this every millisecond
+(``bench/controller_cost.py``, ``bench/tick_cost.py``). Inputs given as lists are checked
+without numpy; other array-likes go through one numpy conversion.
 """
 
 from __future__ import annotations
