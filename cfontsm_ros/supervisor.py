@@ -72,9 +72,12 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
     if last_stamp is not None and stamp < last_stamp:
         raise ValueError(f"joint state stamp went back by {(last_stamp - stamp) * 1e3:.3f} ms")
     # Plain Python: a message's arrays are a few floats, and numpy calls cost more here.
-    q = [float(position[i]) for i in order]
-    dq = [float(velocity[i]) for i in order] if len(velocity) else None
-    tau = [float(effort[i]) for i in order] if len(effort) else None
+    try:
+        q = [float(position[i]) for i in order]
+        dq = [float(velocity[i]) for i in order] if len(velocity) else None
+        tau = [float(effort[i]) for i in order] if len(effort) else None
+    except TypeError as exc:  # a message's fields are float arrays; plain lists may hold anything
+        raise ValueError(f"joint state values must be numbers: {exc}") from None
     if not math.isfinite(sum(q) + (sum(dq) if dq else 0.0) + (sum(tau) if tau else 0.0)):
         for name, row in (("position", q), ("velocity", dq), ("effort", tau)):  # which one
             if row and not all(map(math.isfinite, row)):
@@ -86,8 +89,8 @@ def check_tracking(joints, e, limit: float) -> None:
     """Following error: ValueError naming the joint when ``|e|`` (rad, one per joint) exceeds
     ``limit`` on any joint; ``limit`` 0 means none."""
     over = [j for j, x in enumerate(e) if not abs(x) <= limit] if limit else ()
-    if over:
-        j = over[0]
+    if over:  # name a NaN first, else the largest
+        j = next((i for i in over if e[i] != e[i]), max(over, key=lambda i: abs(e[i])))
         raise ValueError(f"tracking error {e[j]:+.3f} rad on {joints[j]} over tracking_error_limit {limit:g} rad")
 
 

@@ -254,7 +254,8 @@ def test_bad_joint_trajectories_are_rejected_and_the_reference_goes_on(rec, node
     pub = rec.node.create_publisher(JointTrajectory, "controller/joint_trajectory", 10)
     bad = [(["joint1", "joint2"], [math.nan, 0.0], Duration(sec=1)),     # non-finite position
            (["joint1", "joint2"], [-0.8, 0.5], Duration(sec=0)),         # no time to get there
-           (["joint1", "wrist"], [-0.8, 0.5], Duration(sec=1))]          # a joint it does not have
+           (["joint1", "wrist"], [-0.8, 0.5], Duration(sec=1)),          # a joint it does not have
+           (["joint1", "joint2"], [1.5, 0.3], Duration(nanosec=200_000_000))]  # ~2.5 rad in 0.2 s
     try:
         rec.spin_for(1.0)
         clear(rec)
@@ -268,14 +269,19 @@ def test_bad_joint_trajectories_are_rejected_and_the_reference_goes_on(rec, node
         assert d["mode"] == "running", d
         data = rec.decode()
         ref = np.array([r[2] for r in data["reference"]])
+        stamps = np.array([r[0] for r in data["reference"]])
         cmds = np.array([c[2] for c in data["motor_torque_cmd"]])
         assert np.isfinite(ref).all() and np.isfinite(cmds).all()
-        assert np.abs(np.diff(ref, axis=0)).max() < 0.01  # still the smooth built-in reference, rad
+        # still the smooth built-in reference (under 1.1 rad/s; the fast one would be 23 rad/s),
+        # by stamps: the recorder may miss samples
+        speed = np.abs(np.diff(ref, axis=0)).max(axis=1) / np.diff(stamps)
+        assert speed.max() < 2.0, speed.max()
     finally:
         rec.node.destroy_publisher(pub)
     assert stop_node(ctrl) == 0
     out = ctrl.stdout.read()
-    for words in ("needs finite positions", "time_from_start must be > 0 s", "missing"):
+    for words in ("needs finite positions", "time_from_start must be > 0 s", "missing",
+                  "of joint1, over trajectory.max_velocity 3 rad/s"):
         assert "joint_trajectory rejected: " in out and words in out, out[-2000:]
 
 

@@ -55,6 +55,12 @@ def test_effort_is_matched_and_checked():
         check_state(J, ["joint1", "joint2"], [0.1, 0.2], [], 10.0, 10.001, 0.02, None, [1.0])
 
 
+@pytest.mark.parametrize("pos", [(None, 0.1), ([0.1], 0.2)])
+def test_values_that_are_not_numbers_are_a_value_error(pos):
+    with pytest.raises(ValueError, match="must be numbers"):  # not a TypeError, which the tick would not catch
+        check(pos=pos)
+
+
 def test_duplicate_names_rejected():
     with pytest.raises(ValueError, match="duplicate"):
         check(names=("joint1", "joint2", "joint1"), pos=(0, 0, 0), vel=(0, 0, 0))
@@ -82,3 +88,5 @@ def test_following_error_names_the_joint():
         check_tracking(["joint1", "joint2"], np.array([0.1, -0.201]), 0.2)
     with pytest.raises(ValueError, match="joint1"):
         check_tracking(["joint1", "joint2"], np.array([np.nan, 0.0]), 0.2)
+    with pytest.raises(ValueError, match=r"\+0.500 rad on joint2"):  # the largest of those over
+        check_tracking(["joint1", "joint2"], [0.3, 0.5], 0.2)

@@ -102,7 +102,8 @@ class GrunwaldLetnikov:
     ``D^a x`` at the newest sample; :attr:`rate` then holds ``D^(a+1) x``, which is exactly the
     first difference of the output divided by dt (so a sliding manifold built from this
     operator and its rate are consistent to rounding). Units: output is input units times
-    s^-a; rate is input units times s^-(a+1).
+    s^-a; rate is input units times s^-(a+1). The signals share one dense sum, so a non-finite
+    sample makes every output non-finite until :meth:`reset`.
     """
 
     def __init__(self, orders, dt: float, *, window: int = DEFAULT_WINDOW,

@@ -68,6 +68,10 @@ class ControllerNode(Node):
         p("reference.phase", [0.0] * self.n, descriptor("built-in reference phase, rad"))
         p("reference.offset", [-1.0, 0.3][: self.n], descriptor("built-in reference centre, rad"))
         p("reference.ramp_s", 2.0, descriptor("blend from the measured pose onto the reference, s", 0.0, 60.0))
+        p("trajectory.max_velocity", 3.0, descriptor(
+            "largest |dq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s", 0.01, 100.0))
+        p("trajectory.max_acceleration", 30.0, descriptor(
+            "largest |ddq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s^2", 0.1, 1e4))
         for kind, cls in CONTROLLERS.items():
             defaults = controller_gains(kind)
             for spec in cls.GAINS:
@@ -259,9 +263,25 @@ class ControllerNode(Node):
                 raise ValueError("needs finite positions")
             times = [t_now + r for r in rel]
             q, dq, ddq = self._reference.sample(t_now)
-            self._reference = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
+            spline = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
+            self._check_limits(spline, [t_now] + times)
+            self._reference = spline
         except (ValueError, IndexError) as exc:
             self.get_logger().error(f"joint_trajectory rejected: {exc}")
+
+    def _check_limits(self, spline: Spline, times: list) -> None:
+        """ValueError naming the joint if the spline through ``times`` (s) asks more than the
+        trajectory limits; 64 samples per segment (a quintic's peaks are smooth)."""
+        t = np.concatenate([np.linspace(a, b, 64) for a, b in zip(times, times[1:])])
+        _, dq, ddq = spline.sample(t)
+        for what, v, name, unit in (("velocity", dq, "max_velocity", "rad/s"),
+                                    ("acceleration", ddq, "max_acceleration", "rad/s^2")):
+            limit = self.get_parameter(f"trajectory.{name}").value
+            peak = np.abs(v).max(axis=0)
+            j = int(np.argmax(peak / limit))
+            if not peak[j] <= limit:
+                raise ValueError(f"it asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over "
+                                 f"trajectory.{name} {limit:g} {unit}")
 
     # The loop ---------------------------------------------------------------------------
     def _fault(self, cause: str) -> None:
