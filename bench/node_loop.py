@@ -1,6 +1,7 @@
 """Benchmark: the controller node's loop against a bare rclpy steady timer, per executor.
 
     python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0] [--pin]
+                              [--cpu-dma-latency -1]
 
 For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
 controller (cfontsm, enabled once sim_plant hears it) as separate processes, and beside them a bare node with only a
@@ -15,7 +16,9 @@ under the same load in the same run. Targets: rate >= 99 % of nominal; deviation
 compute p99 <= 100 µs. ``--priority N`` runs all three
 executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``). ``--pin`` gives the
 controller and the bare timer the last CPU (``cpu_affinity``, every thread) and sim_plant and
-this script the others, as a real-time PC would give the loop a core of its own. The
+this script the others, as a real-time PC would give the loop a core of its own.
+``--cpu-dma-latency 0`` starts the controller with ``cpu_dma_latency`` 0: while it runs, idle
+CPUs poll instead of halting, system-wide, so sim_plant and the bare timer have it too. The
 controller runs with a 50 ms ``state_timeout``, as the demo does (see the README).
 """
 
@@ -71,13 +74,15 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 '''
 
 
-def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False) -> dict:
+def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False,
+            dma_latency: int = -1) -> dict:
     loop, rest = split_cpus(pin)  # this script (the recorder) goes with the rest
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
     # 50 ms state timeout, as the demo: this VM stalls a process for over 20 ms now and then, and
     # a faulted controller's compute is no longer the law's
-    ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05"])
+    ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05",
+                                                   f"cpu_dma_latency:={dma_latency}"])
     rec = Recorder(record=False)
     try:
         enable_nodes(rec, ["controller"], heard_by=PLANT_STATUS["sim"])
@@ -92,7 +97,8 @@ def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = F
         stop_node(plant)
         rec.close()
     b = json.loads(bare.communicate(timeout=30)[0].strip().splitlines()[-1])
-    return {"controller": c, "sim_plant": s, "bare": b}
+    said = [line for line in ctrl.stdout.read().splitlines() if "cpu_dma_latency" in line or "wake-up latency" in line]
+    return {"controller": c, "sim_plant": s, "bare": b, "dma": said[0].split("]: ", 1)[-1] if said else ""}
 
 
 def main():
@@ -102,14 +108,20 @@ def main():
     p.add_argument("--executors", default="events,single")
     p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority, 0 = normal scheduling")
     p.add_argument("--pin", action="store_true", help="controller and bare timer on the last CPU, the rest elsewhere")
+    p.add_argument("--cpu-dma-latency", type=int, default=-1,
+                   help="the controller's cpu_dma_latency (µs; 0: idle CPUs poll), -1 = the system's setting")
     args = p.parse_args()
     ros_env()
     keys = ("rate_hz", "period_p50_ms", "period_p99_ms", "period_max_ms", "period_dev_p99_us")
     for kind in args.executors.split(","):
-        r = measure(kind, args.seconds, args.rate, args.priority, args.pin)
+        r = measure(kind, args.seconds, args.rate, args.priority, args.pin, args.cpu_dma_latency)
         c, s, b = r["controller"], r["sim_plant"], r["bare"]
         print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}{', pinned' * args.pin}: {args.seconds:g} s at "
               f"{args.rate:g} Hz, controller in mode {c.get('mode')}" + (f" ({c.get('cause')})" if c.get('cause') else ""))
+        if c.get("mode") != "running":
+            print("  NOT RUNNING at the end: the compute and latency below are not the law's")
+        if r["dma"]:
+            print(f"  {r['dma']}")
         print(f"  {'':<12} " + " ".join(f"{k:>18}" for k in keys))
         for name, d in (("controller", c), ("sim_plant", s), ("bare timer", b)):
             print(f"  {name:<12} " + " ".join(f"{float(d.get(k, 'nan')):>18.4g}" for k in keys))

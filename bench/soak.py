@@ -3,7 +3,8 @@ The tracking error is the controller's own (``~/state`` row e = q_d - q measured
 in the first and last window: recording every message of an hour would load the machine it
 measures.
 
-    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--pin] [--json F]
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--pin]
+                         [--cpu-dma-latency -1] [--json F]
     python bench/soak.py --stack can ...
 
 ``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
@@ -16,7 +17,8 @@ p50/p99, averaged) and tracking RMSE in the first and the last window, and the f
 hypervisor stole in that second (``steal`` in /proc/stat: the VM was not running at all).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
 ``--pin``: the controller on the last CPU, the other node and this script on the rest
-(``cpu_affinity``; needs no privilege, unlike the priorities).
+(``cpu_affinity``; needs no privilege, unlike the priorities). ``--cpu-dma-latency 0``: the
+controller's ``cpu_dma_latency``, idle CPUs poll while it runs (system-wide).
 """
 
 from __future__ import annotations
@@ -49,7 +51,8 @@ def steal_ms() -> list[float]:
         return [int(line.split()[8]) * tick_ms for line in f if line.startswith("cpu") and line[3].isdigit()]
 
 
-def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int, pin: bool) -> dict:
+def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int, pin: bool,
+          dma_latency: int = -1) -> dict:
     cfg = config_dir()
     procs = {}
     prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
@@ -62,7 +65,8 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
             "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}",
             f"drive_timeout_ms:={drive_timeout_ms(timeout)}"])
     procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
-                                     prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}"])
+                                     prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}",
+                                             f"cpu_dma_latency:={dma_latency}"])
     return procs
 
 
@@ -76,16 +80,19 @@ def main():
     p.add_argument("--priority", type=int, default=0, help="the nodes' thread_priority (SCHED_FIFO), 0 = normal")
     p.add_argument("--middleware-priority", type=int, default=0, help="the nodes' middleware_priority")
     p.add_argument("--pin", action="store_true", help="controller on the last CPU, the rest elsewhere")
+    p.add_argument("--cpu-dma-latency", type=int, default=-1, help="the controller's cpu_dma_latency, µs; -1 = none")
     p.add_argument("--json", help="write the figures here")
     args = p.parse_args()
     if not 0 < 2 * args.window <= args.duration:
         p.error(f"--window {args.window:g} s: the first and the last window need at most half of --duration")
     ros_env()
-    procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin)
+    procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin,
+                  args.cpu_dma_latency)
     rec = Recorder(record=False)
     rate = 1000.0
     out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority,
-           "middleware_priority": args.middleware_priority, "pinned": args.pin}
+           "middleware_priority": args.middleware_priority, "pinned": args.pin,
+           "cpu_dma_latency": args.cpu_dma_latency}
     from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float64MultiArray
     errors, sub = {}, None   # window index -> raw ~/state messages (rows e, s, N_hat x joints)

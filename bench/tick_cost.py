@@ -1,6 +1,6 @@
 """Benchmark: where the controller node's compute per tick goes, part by part, hot and cold.
 
-    python bench/tick_cost.py [--ticks 3000] [--controller cfontsm]
+    python bench/tick_cost.py [--ticks 3000] [--controller cfontsm] [--cpu-dma-latency -1]
 
 Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
@@ -10,7 +10,8 @@ time unless the thread was preempted). Three times: hot (ticks back to back), sp
 wait of one period before each tick: the CPU never idles) and cold (sleeping one period before
 each tick, as the timer does: the CPU idles and other processes run in between). Spun against
 cold separates what waking from idle costs (on a VM, the vCPU halts) from what the tick
-costs. Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
+costs; ``--cpu-dma-latency 0`` keeps idle CPUs polling while it runs (the nodes'
+``cpu_dma_latency``). Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
 is compute p99 <= 100 µs (tick start to command ready: every part but the publishing). The
 plain-Python reference rows give this machine's floor under the same conditions.
 """
@@ -25,6 +26,7 @@ import rclpy
 from sensor_msgs.msg import JointState
 
 from cfontsm_ros.demo import ros_env
+from cfontsm_ros.nodes.common import hold_cpu_dma_latency
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 
 PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "whole tick", "tick CPU")
@@ -92,6 +94,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ticks", type=int, default=3000)
     p.add_argument("--controller", default="cfontsm")
+    p.add_argument("--cpu-dma-latency", type=int, default=-1, help="µs; 0: idle CPUs poll; -1: the system's setting")
     args = p.parse_args()
     ros_env()
     # The state fed in stands still while the reference moves: no following error to judge.
@@ -100,6 +103,7 @@ def main():
     rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0",
                      "-p", "state_timeout:=1.0"])
     node = ControllerNode()
+    hold_cpu_dma_latency(node, args.cpu_dma_latency)  # released at exit
     # a listener on the commands, as the plant would be: the controller enables only then
     listener = rclpy.create_node("tick_cost_listener")
     listener.create_subscription(JointState, "motor_torque_cmd", lambda m: None, 1)

@@ -354,17 +354,26 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
         assert "middleware_priority 10: SCHED_FIFO refused" in out, out
 
 
-def test_cpu_affinity_pins_every_thread_and_a_bad_one_refuses_to_start(rec, nodes):
+def test_cpu_affinity_pins_every_thread_cpu_dma_latency_holds_and_a_bad_one_refuses_to_start(rec, nodes):
     if os.cpu_count() < 2:
         pytest.skip("on one CPU, pinning is the default")
     cpu = max(os.sched_getaffinity(0))
-    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"], [f"cpu_affinity:=[{cpu}]"])
+    may_hold = os.access("/dev/cpu_dma_latency", os.W_OK)
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"], [f"cpu_affinity:=[{cpu}]", "cpu_dma_latency:=0"])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     tasks = os.listdir(f"/proc/{plant.pid}/task")
     pinned = {t: os.sched_getaffinity(int(t)) for t in tasks}
+    held = [fd for fd in os.listdir(f"/proc/{plant.pid}/fd")
+            if os.readlink(f"/proc/{plant.pid}/fd/{fd}") == "/dev/cpu_dma_latency"]
     assert len(tasks) > 3 and all(c == {cpu} for c in pinned.values()), pinned  # DDS threads too
-    assert stop_node(plant) == 0 and f"all threads on CPUs [{cpu}]" in plant.stdout.read()
+    assert stop_node(plant) == 0
+    out = plant.stdout.read()
+    assert f"all threads on CPUs [{cpu}]" in out, out
+    if may_hold:  # the request lasts while the file is open
+        assert len(held) == 1 and "CPU wake-up latency held at 0 µs" in out, (held, out)
+    else:
+        assert not held and "cpu_dma_latency 0: /dev/cpu_dma_latency refused it" in out, (held, out)
     bad = start_node("sim_plant", [CFG / "sim_plant.yaml"], ["cpu_affinity:=[4096]"])
     out, _ = bad.communicate(timeout=60)
     assert bad.returncode == 1 and "cpu_affinity" in out and "[4096]" in out, out
@@ -411,3 +420,22 @@ def test_cpu_affinity_refused_is_a_warning_and_the_default_is_not_tried(monkeypa
     assert tried == [] and node.said == []
     common.set_cpu_affinity(node, [0])
     assert tried == [{0}] and "cpu_affinity [0] refused (Invalid argument)" in node.said[0], node.said
+
+
+def test_cpu_dma_latency_writes_an_s32_and_keeps_the_file_open_and_refused_is_a_warning(tmp_path):
+    import struct
+
+    from cfontsm_ros.nodes import common
+
+    node, f = _LoggingNode(), tmp_path / "cpu_dma_latency"
+    f.write_bytes(b"")
+    fd = common.hold_cpu_dma_latency(node, 25, str(f))
+    try:
+        assert struct.unpack("=i", f.read_bytes()) == (25,) and os.fstat(fd).st_ino == f.stat().st_ino
+    finally:
+        os.close(fd)
+    assert "held at 25 µs" in node.said[0]
+    assert common.hold_cpu_dma_latency(node, -1, str(tmp_path / "never")) is None  # -1: not asked
+    assert len(node.said) == 1 and not (tmp_path / "never").exists()
+    assert common.hold_cpu_dma_latency(node, 0, str(tmp_path / "missing" / "file")) is None
+    assert "cpu_dma_latency 0:" in node.said[1] and "refused it (No such file or directory)" in node.said[1]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gc
 import os
 import signal
+import struct
 import sys
 import threading
 
@@ -57,7 +58,7 @@ EXECUTORS = ("single", "events")
 
 def declare_loop_parameters(node, default: str = "events") -> None:
     """The loop's own parameters, read by :func:`run`: ``executor``, ``thread_priority``,
-    ``middleware_priority`` and ``cpu_affinity``."""
+    ``middleware_priority``, ``cpu_affinity`` and ``cpu_dma_latency``."""
     node.declare_parameter("executor", default, descriptor(
         "rclpy executor: events (EventsExecutor, experimental in Jazzy) or single (SingleThreadedExecutor)",
         read_only=True, constraints=f"one of {list(EXECUTORS)}"))
@@ -73,6 +74,11 @@ def declare_loop_parameters(node, default: str = "events") -> None:
         "CPUs every thread of the process runs on (default: all, as started)", read_only=True)).value
     if not cpus or not set(cpus) <= set(every):
         raise ValueError(f"parameter 'cpu_affinity' = {list(cpus)}: a non-empty subset of the CPUs {every}")
+    d = descriptor("wake-up latency (µs) every CPU must keep while the process runs, asked of the "
+                   "kernel's PM QoS (/dev/cpu_dma_latency, as cyclictest does; system-wide): 0 keeps "
+                   "idle CPUs polling instead of halting; -1 = leave the system's setting", read_only=True)
+    d.integer_range = [IntegerRange(from_value=-1, to_value=1_000_000, step=1)]
+    node.declare_parameter("cpu_dma_latency", -1, d)
 
 
 def _threads() -> list[int]:
@@ -132,6 +138,32 @@ def set_cpu_affinity(node, cpus) -> None:
     node.get_logger().info(f"all threads on CPUs {sorted(cpus)}")
 
 
+CPU_DMA_LATENCY = "/dev/cpu_dma_latency"
+
+
+def hold_cpu_dma_latency(node, latency_us: int, path: str = CPU_DMA_LATENCY) -> int | None:
+    """Ask the kernel to keep every CPU's wake-up latency at most ``latency_us`` µs for as long
+    as the returned file descriptor stays open (the PM QoS interface: an s32 written to
+    ``/dev/cpu_dma_latency``). With 0 an idle CPU polls instead of entering a sleep state, so
+    the code a timer wakes runs without the wake-up's cost (on a VM a halted vCPU's, see the
+    README), at the price of idle CPUs' power. Negative: not asked. Refused (no such file, no
+    permission): a warning, and None."""
+    if latency_us < 0:
+        return None
+    fd = None
+    try:
+        fd = os.open(path, os.O_WRONLY)
+        os.write(fd, struct.pack("=i", latency_us))
+    except OSError as exc:
+        if fd is not None:
+            os.close(fd)
+        node.get_logger().warning(f"cpu_dma_latency {latency_us}: {path} refused it ({exc.strerror}); CPUs "
+                                  "keep the system's idle states. It needs root or write access to the file")
+        return None
+    node.get_logger().info(f"CPU wake-up latency held at {latency_us} µs ({path}) while the node runs")
+    return fd
+
+
 def make_executor(kind: str):
     if kind == "events":
         from rclpy.experimental.events_executor import EventsExecutor
@@ -177,6 +209,7 @@ def run(node_factory, args=None) -> int:
     set_cpu_affinity(nodes[0], nodes[0].get_parameter("cpu_affinity").value)
     set_middleware_priority(nodes[0], nodes[0].get_parameter("middleware_priority").value)
     set_thread_priority(nodes[0], nodes[0].get_parameter("thread_priority").value)
+    pm_qos = hold_cpu_dma_latency(nodes[0], nodes[0].get_parameter("cpu_dma_latency").value)
     for node in nodes:
         executor.add_node(node)
     try:
@@ -190,4 +223,6 @@ def run(node_factory, args=None) -> int:
                 stop_recording(node)
             node.destroy_node()
         rclpy.try_shutdown()
+        if pm_qos is not None:
+            os.close(pm_qos)  # the request ends with the file
     return 0
