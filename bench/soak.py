@@ -11,8 +11,8 @@ measures.
 emulator, CiA 402 by default, in one process on a virtual CAN bus). After enabling, it
 prints: controller ticks counted against elapsed time x rate (drift; and the law updates,
 which a late tick catches up, up to 5 periods), resident memory of each
-node process after the first window and at the end, compute time per tick (the diagnostics'
-p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen
+node process after the first window and at the end, compute time per tick and the
+joint-state-to-command latency (the diagnostics' p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen
 (each is counted and the node enabled again, so the run goes on), each with the CPU time the
 hypervisor stole in that second (``steal`` in /proc/stat: the VM was not running at all).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
@@ -139,7 +139,8 @@ def main():
                         rec.enable(True, node="controller", timeout=5.0)
                 if name == "controller: loop":
                     diag.append((t, int(d["ticks"]), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
-                                 int(d["law_updates"]), float(d["steady_time_s"])))
+                                 int(d["law_updates"]), float(d["steady_time_s"]),
+                                 float(d["latency_p50_ms"]), float(d["latency_p99_ms"])))
             if sub is not None and "first" in errors and "last" not in errors and t >= args.window:
                 unwatch()
                 rss["warm"] = {n: rss_mib(pr.pid) for n, pr in procs.items()}
@@ -169,6 +170,8 @@ def main():
         rss_mib=rss, rss_growth_mib={n: rss["end"][n] - rss.get("warm", rss["end"])[n] for n in procs},
         compute_first_us=[float(first[:, 2].mean()), float(first[:, 3].mean())],
         compute_last_us=[float(last[:, 2].mean()), float(last[:, 3].mean())],
+        latency_first_ms=[float(first[:, 6].mean()), float(first[:, 7].mean())],
+        latency_last_ms=[float(last[:, 6].mean()), float(last[:, 7].mean())],
         rmse_first_mrad=rmse("first"), rmse_last_mrad=rmse("last"),
         steal_total_ms=float(sum(steal)), steal_max_ms_per_s=float(max(steal)),
         seconds_with_steal_over_50ms=int(sum(x > 50 for x in steal)),
@@ -181,6 +184,8 @@ def main():
               f"{rss['end'][n]:.1f} MiB at the end (growth {out['rss_growth_mib'][n]:+.1f} MiB)")
     print(f"  compute per tick p50 / p99: first window {out['compute_first_us'][0]:.0f} / {out['compute_first_us'][1]:.0f} µs,"
           f" last {out['compute_last_us'][0]:.0f} / {out['compute_last_us'][1]:.0f} µs")
+    print(f"  joint-state-to-command latency p50 / p99: first window {out['latency_first_ms'][0]:.2f} /"
+          f" {out['latency_first_ms'][1]:.2f} ms, last {out['latency_last_ms'][0]:.2f} / {out['latency_last_ms'][1]:.2f} ms")
     print(f"  RMSE first window {out['rmse_first_mrad']} mrad, last {out['rmse_last_mrad']} mrad")
     print(f"  CPU time stolen by the hypervisor: {out['steal_total_ms']:.0f} ms in all, at most"
           f" {out['steal_max_ms_per_s']:.0f} ms in one second, over 50 ms in {out['seconds_with_steal_over_50ms']} s")
