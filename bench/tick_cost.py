@@ -1,6 +1,7 @@
 """Benchmark: where the controller node's compute per tick goes, part by part, hot and cold.
 
     python bench/tick_cost.py [--ticks 3000] [--controller cfontsm] [--cpu-dma-latency -1]
+                              [--reference steady|blend|trajectory]
 
 Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
@@ -11,7 +12,9 @@ wait of one period before each tick: the CPU never idles) and cold (sleeping one
 each tick, as the timer does: the CPU idles and other processes run in between). Spun against
 cold separates what waking from idle costs (on a VM, the vCPU halts) from what the tick
 costs; ``--cpu-dma-latency 0`` keeps idle CPUs polling while it runs (the nodes'
-``cpu_dma_latency``). Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
+``cpu_dma_latency``). ``--reference``: what the tick follows, the built-in reference once
+blended in (``steady``), while blending in from the pose at enable (``blend``), or a
+``~/joint_trajectory`` (``trajectory``, a quintic spline through four points). Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
 is compute p99 <= 100 µs (tick start to command ready: every part but the publishing). The
 plain-Python reference rows give this machine's floor under the same conditions.
 """
@@ -23,11 +26,14 @@ import time
 
 import numpy as np
 import rclpy
+from builtin_interfaces.msg import Duration
 from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from cfontsm_ros.demo import ros_env
 from cfontsm_ros.nodes.common import hold_cpu_dma_latency
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
+from cfontsm_ros.trajectory import Spline
 
 PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "whole tick", "tick CPU")
 REFERENCE_LOOPS = 200
@@ -75,7 +81,7 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
         b = pc()
         stamp, q, dq, applied = node._measure(now_ns * 1e-9, a)
         c = pc()
-        q_d, dq_d, ddq_d = (x.tolist() for x in node._reference.sample(a - node._t_enable))
+        q_d, dq_d, ddq_d = node._reference.at(a - node._t_enable)
         d = pc()
         node._ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
@@ -95,13 +101,14 @@ def main():
     p.add_argument("--ticks", type=int, default=3000)
     p.add_argument("--controller", default="cfontsm")
     p.add_argument("--cpu-dma-latency", type=int, default=-1, help="µs; 0: idle CPUs poll; -1: the system's setting")
+    p.add_argument("--reference", choices=("steady", "blend", "trajectory"), default="steady")
     args = p.parse_args()
     ros_env()
     # The state fed in stands still while the reference moves: no following error to judge.
     # A state timeout of 1 s: a stall of this machine between feeding and ticking is not a fault
     # here (the checks run the same code either way).
     rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0",
-                     "-p", "state_timeout:=1.0"])
+                     "-p", "state_timeout:=1.0", "-p", "reference.ramp_s:=60.0"])  # blend: all the run
     node = ControllerNode()
     hold_cpu_dma_latency(node, args.cpu_dma_latency)  # released at exit
     # a listener on the commands, as the plant would be: the controller enables only then
@@ -116,13 +123,20 @@ def main():
     ok, why = node._enable()
     if not ok:
         raise SystemExit(why)
-    node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in: steady state
+    if args.reference == "steady":
+        node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in
+    elif args.reference == "trajectory":  # slow enough to pass the limits, long enough for the run
+        node._on_trajectory(JointTrajectory(joint_names=["joint1", "joint2"], points=[
+            JointTrajectoryPoint(positions=p, time_from_start=Duration(sec=20 * k))
+            for k, p in enumerate(([-0.5, 0.1], [-0.7, 0.6], [-0.2, 0.0]), start=1)]))
+        if not isinstance(node._reference, Spline):
+            raise SystemExit("the joint trajectory was rejected")
     period = 1.0 / node.rate_hz
     res = {how: run(node, msg, args.ticks, how, period) | run_reference(args.ticks, how, period)
            for how in ("hot", "spun", "cold")}
     if node._mode.value != "running":  # a faulted tick only publishes zero: its figures would mislead
         raise SystemExit(f"the controller left running: {node._cause}")
-    print(f"controller {args.controller}, {args.ticks} ticks each; µs")
+    print(f"controller {args.controller}, reference {args.reference}, {args.ticks} ticks each; µs")
     print(f"  {'part':<11}" + "".join(f" {how + ' p50':>9} {'p90':>6} {'p99':>6} " for how in res) + "  cold/hot p50")
     for part in res["hot"]:
         if part == "timing pair":

@@ -1,19 +1,32 @@
 """Reference trajectories with continuous acceleration.
 
 ``sample(t) -> (q_d, dq_d, ddq_d)`` in rad, rad/s, rad/s^2; ``t`` a scalar (arrays of shape
-(n,)) or an array of K times (arrays of shape (K, n)).
+(n,)) or an array of K times (arrays of shape (K, n)). ``at(t)`` is the same at one time
+``t`` (s, a float) as three lists of n floats: what the 1 kHz loop calls. ``Sinusoids``,
+``Spline`` and ``BlendIn`` compute it in plain Python (on a few joints numpy's per-call cost
+is most of the work); the others convert ``sample``.
 """
 
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
 
-class Sinusoids:
+class Trajectory:
+    """Base: :meth:`at` from ``sample``, for the trajectories that have no faster one."""
+
+    def at(self, t: float) -> tuple[list, list, list]:
+        """``(q_d, dq_d, ddq_d)`` at ``t`` (s) as lists of floats (rad, rad/s, rad/s^2)."""
+        q, dq, ddq = self.sample(float(t))
+        return q.tolist(), dq.tolist(), ddq.tolist()
+
+
+class Sinusoids(Trajectory):
     """``q_d = offset + sum_i A_i sin(2 pi f_i t + phi_i)``, per joint."""
 
     def __init__(self, components, offset=0.0, n: int = 2):
@@ -25,18 +38,19 @@ class Sinusoids:
         self._offset = self.offset.tolist()
         self._scalar = [(a.tolist(), w.tolist(), p.tolist()) for a, w, p in self._c]
 
+    def at(self, t: float) -> tuple[list, list, list]:
+        n = len(self._offset)
+        q, dq, ddq = list(self._offset), [0.0] * n, [0.0] * n
+        for a, w, phase in self._scalar:
+            for j in range(n):
+                arg = w[j] * t + phase[j]
+                s = a[j] * math.sin(arg)
+                q[j] += s
+                dq[j] += a[j] * w[j] * math.cos(arg)
+                ddq[j] -= w[j] * w[j] * s
+        return q, dq, ddq
+
     def sample(self, t):
-        if isinstance(t, float):  # the 1 kHz loop's case: plain floats beat numpy at this size
-            n = len(self._offset)
-            q, dq, ddq = list(self._offset), [0.0] * n, [0.0] * n
-            for a, w, phase in self._scalar:
-                for j in range(n):
-                    arg = w[j] * t + phase[j]
-                    s = a[j] * math.sin(arg)
-                    q[j] += s
-                    dq[j] += a[j] * w[j] * math.cos(arg)
-                    ddq[j] -= w[j] * w[j] * s
-            return np.array(q), np.array(dq), np.array(ddq)
         t = np.asarray(t, float)[..., None]
         q, dq, ddq = self.offset + 0.0 * t, 0.0 * t, 0.0 * t
         for a, w, phase in self._c:
@@ -52,7 +66,7 @@ def Sinusoid(amplitude, frequency_hz, phase=0.0, offset=0.0):
     return Sinusoids([dict(amplitude=a, frequency_hz=frequency_hz, phase=phase)], offset, a.size)
 
 
-class MinimumJerk:
+class MinimumJerk(Trajectory):
     """Point to point through ``waypoints`` (rad, one row per point), each move taking
     ``move_s`` seconds on the minimum-jerk profile ``10 u^3 - 15 u^4 + 6 u^5`` (rest to rest),
     followed by ``dwell_s`` at rest; holds the last point."""
@@ -78,7 +92,7 @@ class MinimumJerk:
         return p0 + d * s, d * ds, d * dds
 
 
-class CsvTrajectory:
+class CsvTrajectory(Trajectory):
     """Positions from a CSV file of columns ``t, q1, q2, ...`` (s, rad; a header line is
     allowed), through a cubic spline with zero velocity at both ends; holds the ends."""
 
@@ -107,7 +121,7 @@ def _header_lines(path) -> int:
 
 
 
-class Spline:
+class Spline(Trajectory):
     """Through ``positions`` (rad, one row per point) at ``times`` (s, increasing), starting
     with velocity ``v0`` and acceleration ``a0`` and ending at rest: a quintic spline, so the
     acceleration is continuous, also where it joins the motion before it. Holds the end."""
@@ -126,15 +140,41 @@ class Spline:
             p = np.vstack([p[0], 0.5 * (p[0] + p[-1]), p[-1]])
         bc = ([(1, np.asarray(v0, float)), (2, np.asarray(a0, float))], [(1, zero), (2, zero)])
         self._s = make_interp_spline(t, p, k=5, bc_type=bc)
-        self.t0, self.t1 = t[0], t[-1]
+        self.t0, self.t1 = float(t[0]), float(t[-1])
+        # For at(): per piece (between two distinct knots) and joint, the quintic's Taylor
+        # coefficients at the piece's left end, ascending, and those of its two derivatives.
+        knots = np.unique(self._s.t)
+        self._left = knots[:-1].tolist()
+        d = np.stack([self._s(knots[:-1], nu) / math.factorial(nu) for nu in range(6)])  # (6, pieces, n)
+        self._pieces = [[(c, [k * c[k] for k in range(1, 6)], [k * (k - 1) * c[k] for k in range(2, 6)])
+                         for c in d[:, i, :].T.tolist()] for i in range(d.shape[1])]
 
     def sample(self, t):
         tt = np.clip(np.asarray(t, float), self.t0, self.t1)
         moving = (np.asarray(t) < self.t1)[..., None]
         return self._s(tt), self._s(tt, 1) * moving, self._s(tt, 2) * moving
 
+    def at(self, t: float) -> tuple[list, list, list]:
+        tt = min(max(t, self.t0), self.t1)
+        i = min(max(bisect_right(self._left, tt) - 1, 0), len(self._pieces) - 1)
+        x = tt - self._left[i]
+        q, dq, ddq = [], [], []
+        for c, c1, c2 in self._pieces[i]:
+            q.append(_horner(c, x))
+            dq.append(_horner(c1, x) if t < self.t1 else 0.0)
+            ddq.append(_horner(c2, x) if t < self.t1 else 0.0)
+        return q, dq, ddq
 
-class BlendIn:
+
+def _horner(c: list, x: float) -> float:
+    """``sum_k c[k] x^k``."""
+    y = 0.0
+    for a in reversed(c):
+        y = y * x + a
+    return y
+
+
+class BlendIn(Trajectory):
     """Start ``trajectory`` smoothly from rest at ``q_start`` (rad): over ``ramp_s`` seconds
     from ``t0`` the reference moves from ``q_start`` onto the trajectory with a minimum-jerk
     weight, so position, velocity and acceleration are continuous (zero velocity and
@@ -143,6 +183,7 @@ class BlendIn:
     def __init__(self, trajectory, q_start, t0: float, ramp_s: float):
         self.traj, self.q0 = trajectory, np.asarray(q_start, float)
         self.t0, self.ramp = float(t0), max(float(ramp_s), 1e-9)
+        self._q0 = self.q0.tolist()
 
     def sample(self, t):
         q, dq, ddq = self.traj.sample(t)
@@ -154,3 +195,15 @@ class BlendIn:
         ddw = 60 * u * (1 - u) * (1 - 2 * u) / self.ramp**2
         d = q - self.q0
         return self.q0 + w * d, dw * d + w * dq, ddw * d + 2 * dw * dq + w * ddq
+
+    def at(self, t: float) -> tuple[list, list, list]:
+        q, dq, ddq = self.traj.at(t)
+        if t >= self.t0 + self.ramp:
+            return q, dq, ddq
+        u = min(max((t - self.t0) / self.ramp, 0.0), 1.0)
+        w = u**3 * (10 - 15 * u + 6 * u**2)
+        dw = 30 * u**2 * (1 - u) ** 2 / self.ramp
+        ddw = 60 * u * (1 - u) * (1 - 2 * u) / self.ramp**2
+        d = [a - b for a, b in zip(q, self._q0)]
+        return ([b + w * x for b, x in zip(self._q0, d)], [dw * x + w * v for x, v in zip(d, dq)],
+                [ddw * x + 2 * dw * v + w * a for x, v, a in zip(d, dq, ddq)])

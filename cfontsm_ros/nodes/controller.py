@@ -304,7 +304,7 @@ class ControllerNode(Node):
                 # applied: the torque the drives report for the sample, TDE's tau(t - L) (None: our own)
                 stamp, q, dq, applied = self._measure(now_ns * 1e-9, start)
                 t = start - self._t_enable
-                q_d, dq_d, ddq_d = (x.tolist() for x in self._reference.sample(t))  # lists: no numpy in update
+                q_d, dq_d, ddq_d = self._reference.at(t)  # lists: no numpy in update
                 # The law's memories count periods: after a late tick, advance them over the
                 # periods that passed (inputs held, up to 5), so controller time stays wall time.
                 due = int(t * self.rate_hz) + 1 - self._periods  # ticks due by now, this one included
