@@ -12,9 +12,10 @@ emulator, CiA 402 by default, in one process on a virtual CAN bus). After enabli
 prints: controller ticks counted against elapsed time x rate (drift; and the law updates,
 which a late tick catches up, up to 5 periods), resident memory of each
 node process after the first window and at the end, compute time per tick and the
-joint-state-to-command latency (the diagnostics' p50/p99, averaged) and tracking RMSE in the first and the last window, and the faults seen
-(each is counted and the node enabled again, so the run goes on), each with the CPU time the
-hypervisor stole in that second (``steal`` in /proc/stat: the VM was not running at all).
+joint-state-to-command latency (the diagnostics' p50/p99, averaged) and tracking RMSE in the
+first and the last window, and the faults seen (each is counted and the node enabled again,
+so the run goes on), each with the CPU time the hypervisor stole in that second (``steal``
+in /proc/stat: the VM was not running at all).
 Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
 ``--pin``: the controller on the last CPU, the other node and this script on the rest
 (``cpu_affinity``; needs no privilege, unlike the priorities). ``--cpu-dma-latency 0``: the

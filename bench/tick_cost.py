@@ -14,8 +14,9 @@ cold separates what waking from idle costs (on a VM, the vCPU halts) from what t
 costs; ``--cpu-dma-latency 0`` keeps idle CPUs polling while it runs (the nodes'
 ``cpu_dma_latency``). ``--reference``: what the tick follows, the built-in reference once
 blended in (``steady``), while blending in from the pose at enable (``blend``), or a
-``~/joint_trajectory`` (``trajectory``, a quintic spline through four points). Prints p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target
-is compute p99 <= 100 µs (tick start to command ready: every part but the publishing). The
+``~/joint_trajectory`` (``trajectory``, a quintic spline through four points). Prints
+p50/p90/p99 per part in µs and the cold/hot ratio of the p50s; the node's target is compute
+p99 <= 100 µs (tick start to command ready: every part but the publishing). The
 plain-Python reference rows give this machine's floor under the same conditions.
 """
 

@@ -66,6 +66,13 @@ def Sinusoid(amplitude, frequency_hz, phase=0.0, offset=0.0):
     return Sinusoids([dict(amplitude=a, frequency_hz=frequency_hz, phase=phase)], offset, a.size)
 
 
+def _min_jerk(u, duration: float):
+    """The minimum-jerk profile ``10 u^3 - 15 u^4 + 6 u^5`` at phase ``u`` in [0, 1] (a float or
+    an array) of a move lasting ``duration`` s, and its first two time derivatives."""
+    return (u**3 * (10 - 15 * u + 6 * u**2), 30 * u**2 * (1 - u) ** 2 / duration,
+            60 * u * (1 - u) * (1 - 2 * u) / duration**2)
+
+
 class MinimumJerk(Trajectory):
     """Point to point through ``waypoints`` (rad, one row per point), each move taking
     ``move_s`` seconds on the minimum-jerk profile ``10 u^3 - 15 u^4 + 6 u^5`` (rest to rest),
@@ -86,9 +93,7 @@ class MinimumJerk(Trajectory):
         u = np.clip((t - seg * period) / self.move_s, 0.0, 1.0)
         u = np.where(t >= (len(self.points) - 1) * period, 1.0, u)
         p0, d = self.points[seg[..., 0]], np.diff(self.points, axis=0)[seg[..., 0]]
-        s = u**3 * (10 - 15 * u + 6 * u**2)
-        ds = 30 * u**2 * (1 - u) ** 2 / self.move_s
-        dds = 60 * u * (1 - u) * (1 - 2 * u) / self.move_s**2
+        s, ds, dds = _min_jerk(u, self.move_s)
         return p0 + d * s, d * ds, d * dds
 
 
@@ -158,12 +163,10 @@ class Spline(Trajectory):
         tt = min(max(t, self.t0), self.t1)
         i = min(max(bisect_right(self._left, tt) - 1, 0), len(self._pieces) - 1)
         x = tt - self._left[i]
-        q, dq, ddq = [], [], []
-        for c, c1, c2 in self._pieces[i]:
-            q.append(_horner(c, x))
-            dq.append(_horner(c1, x) if t < self.t1 else 0.0)
-            ddq.append(_horner(c2, x) if t < self.t1 else 0.0)
-        return q, dq, ddq
+        q = [_horner(c, x) for c, _, _ in self._pieces[i]]
+        if t >= self.t1:  # at rest at the end
+            return q, [0.0] * len(q), [0.0] * len(q)
+        return q, [_horner(c1, x) for _, c1, _ in self._pieces[i]], [_horner(c2, x) for _, _, c2 in self._pieces[i]]
 
 
 def _horner(c: list, x: float) -> float:
@@ -190,9 +193,7 @@ class BlendIn(Trajectory):
         if isinstance(t, (float, int)) and t >= self.t0 + self.ramp:  # blended in: the trajectory
             return q, dq, ddq
         u = np.clip((np.asarray(t, float) - self.t0) / self.ramp, 0.0, 1.0)[..., None]
-        w = u**3 * (10 - 15 * u + 6 * u**2)
-        dw = 30 * u**2 * (1 - u) ** 2 / self.ramp
-        ddw = 60 * u * (1 - u) * (1 - 2 * u) / self.ramp**2
+        w, dw, ddw = _min_jerk(u, self.ramp)
         d = q - self.q0
         return self.q0 + w * d, dw * d + w * dq, ddw * d + 2 * dw * dq + w * ddq
 
@@ -200,10 +201,7 @@ class BlendIn(Trajectory):
         q, dq, ddq = self.traj.at(t)
         if t >= self.t0 + self.ramp:
             return q, dq, ddq
-        u = min(max((t - self.t0) / self.ramp, 0.0), 1.0)
-        w = u**3 * (10 - 15 * u + 6 * u**2)
-        dw = 30 * u**2 * (1 - u) ** 2 / self.ramp
-        ddw = 60 * u * (1 - u) * (1 - 2 * u) / self.ramp**2
+        w, dw, ddw = _min_jerk(min(max((t - self.t0) / self.ramp, 0.0), 1.0), self.ramp)
         d = [a - b for a, b in zip(q, self._q0)]
         return ([b + w * x for b, x in zip(self._q0, d)], [dw * x + w * v for x, v in zip(d, dq)],
                 [ddw * x + 2 * dw * v + w * a for x, v, a in zip(d, dq, ddq)])
