@@ -33,14 +33,15 @@ import time
 from cfontsm_ros.demo import PLANT_STATUS, Recorder, enable_nodes, ros_env, split_cpus, start_node, stop_node
 
 BARE = r'''
-import json, sys, time, signal
+import json, sys, threading, time
 import numpy as np
 import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from cfontsm_ros.nodes.common import STEADY, make_executor, set_cpu_affinity, set_thread_priority
+from cfontsm_ros.nodes.common import (STEADY, make_executor, set_cpu_affinity, set_middleware_priority,
+                                      set_thread_priority)
 rate, kind, seconds, priority = float(sys.argv[1]), sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
-cpus = json.loads(sys.argv[5])
+cpus, middleware = json.loads(sys.argv[5]), int(sys.argv[6])
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = Node("bare_timer")
 stamps, empty, fixed = [], [], []
@@ -59,13 +60,22 @@ node.create_timer(1.0 / rate, tick, clock=STEADY)
 ex = make_executor(kind)
 set_cpu_affinity(node, cpus)
 set_thread_priority(node, priority)
+set_middleware_priority(node, middleware)
 ex.add_node(node)
-end = time.monotonic() + seconds
-while time.monotonic() < end:
+# Join the graph before the controller is enabled (a participant joining mid-run can stall
+# SCHED_FIFO peers), say so, then measure from one second after the script's "go" on stdin.
+settle = time.monotonic() + 1.0
+while time.monotonic() < settle:
     ex.spin_once(timeout_sec=0.1)
-p = np.diff(np.array(stamps[int(rate):]))  # skip the first second
+print("ready", flush=True)
+go = []
+threading.Thread(target=lambda: (sys.stdin.readline(), go.append(pc())), daemon=True).start()
+while not go or pc() < go[0] + seconds:
+    ex.spin_once(timeout_sec=0.1)
+first = int(np.searchsorted(np.array(stamps), go[0] + 1.0))  # skip the first second
+p = np.diff(np.array(stamps[first:]))
 nominal = 1.0 / rate
-us = lambda v, q: float(np.percentile(np.array(v[int(rate):]), q) * 1e6)
+us = lambda v, q: float(np.percentile(np.array(v[first:]), q) * 1e6)
 print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.percentile(p, 50) * 1e3),
                   "period_p99_ms": float(np.percentile(p, 99) * 1e3), "period_max_ms": float(p.max() * 1e3),
                   "period_dev_p99_us": float(np.percentile(np.abs(p - nominal), 99) * 1e6),
@@ -75,23 +85,32 @@ print(json.dumps({"rate_hz": float(1 / p.mean()), "period_p50_ms": float(np.perc
 
 
 def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = False,
-            dma_latency: int = -1) -> dict:
+            dma_latency: int = -1, middleware: int = 0) -> dict:
     loop, rest = split_cpus(pin)  # this script (the recorder) goes with the rest
-    extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}"]
+    extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}",
+             f"middleware_priority:={middleware}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
     # 50 ms state timeout, as the demo: this VM stalls a process for over 20 ms now and then, and
     # a faulted controller's compute is no longer the law's
     ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05",
                                                    f"cpu_dma_latency:={dma_latency}"])
     rec = Recorder(record=False)
+    bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
+                             json.dumps(loop), str(middleware)], env=ros_env(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:
+        # Every participant joins before the enable: the checklist's order (see the README)
+        if bare.stdout.readline().strip() != "ready":
+            raise RuntimeError("the bare timer did not start")
         enable_nodes(rec, ["controller"], heard_by=PLANT_STATUS["sim"])
-        bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
-                                 json.dumps(loop)], env=ros_env(), stdout=subprocess.PIPE, text=True)
+        bare.stdin.write("go\n")
+        bare.stdin.flush()
         rec.spin_for(seconds + 3, until=None)
         rec.spin_for(3.0, until=lambda: "controller: loop" in rec.diagnostics)
         c = dict(rec.diagnostics.get("controller: loop", {}))
         s = dict(rec.diagnostics.get("sim_plant: plant", {}))
+    except BaseException:
+        bare.kill()  # it waits for "go"
+        raise
     finally:
         stop_node(ctrl)
         stop_node(plant)
@@ -107,6 +126,8 @@ def main():
     p.add_argument("--rate", type=float, default=1000.0)
     p.add_argument("--executors", default="events,single")
     p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority, 0 = normal scheduling")
+    p.add_argument("--middleware-priority", type=int, default=0,
+                   help="SCHED_FIFO priority of every node's DDS threads, 0 = normal scheduling")
     p.add_argument("--pin", action="store_true", help="controller and bare timer on the last CPU, the rest elsewhere")
     p.add_argument("--cpu-dma-latency", type=int, default=-1,
                    help="the controller's cpu_dma_latency (µs; 0: idle CPUs poll), -1 = the system's setting")
@@ -114,9 +135,11 @@ def main():
     ros_env()
     keys = ("rate_hz", "period_p50_ms", "period_p99_ms", "period_max_ms", "period_dev_p99_us")
     for kind in args.executors.split(","):
-        r = measure(kind, args.seconds, args.rate, args.priority, args.pin, args.cpu_dma_latency)
+        r = measure(kind, args.seconds, args.rate, args.priority, args.pin, args.cpu_dma_latency,
+                    args.middleware_priority)
         c, s, b = r["controller"], r["sim_plant"], r["bare"]
-        print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}{', pinned' * args.pin}: {args.seconds:g} s at "
+        print(f"\nexecutor {kind}, thread priority {args.priority or 'normal'}, middleware priority "
+              f"{args.middleware_priority or 'normal'}{', pinned' * args.pin}: {args.seconds:g} s at "
               f"{args.rate:g} Hz, controller in mode {c.get('mode')}" + (f" ({c.get('cause')})" if c.get('cause') else ""))
         if c.get("mode") != "running":
             print("  NOT RUNNING at the end: the compute and latency below are not the law's")
