@@ -6,8 +6,10 @@
 Builds the ``controller`` node in this process (no other node, no timer), feeds it a fresh
 JointState before every tick and times the parts of its tick: the ROS clock, the joint-state
 checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` row, these five
-together (``compute``, as the node's diagnostics count it), and the whole ``_tick()`` (which also publishes), the latter also as this thread's CPU time (equal to the wall
-time unless the thread was preempted). Three times: hot (ticks back to back), spun (a busy
+together (``compute``, as the node's diagnostics count it), the law's ``advance()`` (the next
+period's history sums, which the tick runs after publishing), and the whole ``_tick()`` (which
+also publishes), the latter also as this thread's CPU time (equal to the wall time unless the
+thread was preempted). Three times: hot (ticks back to back), spun (a busy
 wait of one period before each tick: the CPU never idles) and cold (sleeping one period before
 each tick, as the timer does: the CPU idles and other processes run in between). Spun against
 cold separates what waking from idle costs (on a VM, the vCPU halts) from what the tick
@@ -36,7 +38,7 @@ from cfontsm_ros.nodes.common import hold_cpu_dma_latency
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 from cfontsm_ros.trajectory import Spline
 
-PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "whole tick", "tick CPU")
+PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "advance", "whole tick", "tick CPU")
 REFERENCE_LOOPS = 200
 
 
@@ -84,15 +86,17 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
         c = pc()
         q_d, dq_d, ddq_d = node._reference.at(a - node._t_enable)
         d = pc()
-        node._ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+        node._ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
         [x for s in SIGNALS for x in node._ctrl.signals.get(s, node._zero)]
         f = pc()
+        node._ctrl.advance()
+        f2 = pc()
         msg.header.stamp = node.get_clock().now().to_msg()
         g, cpu = pc(), time.thread_time()
         node._tick()
         cpu, h = time.thread_time() - cpu, pc()
-        out[k] = (b - a, c - b, d - c, e - d, f - e, f - a, h - g, cpu)
+        out[k] = (b - a, c - b, d - c, e - d, f - e, f - a, f2 - f, h - g, cpu)
     us = out[ticks // 10:] * 1e6
     return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(PARTS)}
 

@@ -119,6 +119,22 @@ def test_setting_same_gains_keeps_state(kind):
     np.testing.assert_allclose(ta, tb, rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("kind", KINDS)
+def test_advance_between_updates_changes_nothing(kind):
+    """The node calls advance() after publishing: the torques are those of update() alone,
+    to the bit, through a gain change; update_list() returns update()'s values."""
+    a, b = build(kind), build(kind)
+    for k in range(200):
+        if k == 100:
+            live = {spec.name: a.gains[spec.name] * 0.9 for spec in a.GAINS if spec.live}
+            a.set_gains(live)
+            b.set_gains(live)
+        args = (k * DT, [0.01 * k * DT, 0.0], [0.1, -0.1], [0.0, 0.0], [0.0, 0.0])
+        ta = a.update_list(*args)
+        a.advance()
+        assert isinstance(ta, list) and ta == b.update(*args).tolist()
+
+
 def test_gain_change_moves_torque_only_as_implied():
     # Raising K1 changes tau by Mbar * dK1 * s at that tick, nothing else.
     a, b = build("cfontsm", torque_limit=1e3), build("cfontsm", torque_limit=1e3)

@@ -102,6 +102,25 @@ def test_set_orders_keeps_history():
     assert y == pytest.approx(exact_gl(x, 0.8, dt)[-1], rel=1e-5)
 
 
+def test_advance_ahead_changes_nothing():
+    """advance() after a step (once or twice, and before a change of orders) gives the same
+    outputs and rates, to the bit, as the step doing it itself."""
+    rng = np.random.default_rng(5)
+    x = rng.normal(size=(300, 2)).tolist()
+    ahead, lazy = GrunwaldLetnikov([-0.4, 0.7], 1e-3, window=8), GrunwaldLetnikov([-0.4, 0.7], 1e-3, window=8)
+    for k, xk in enumerate(x):
+        if k == 150:
+            ahead.set_orders([-0.6, 0.2], scale=[2.0, 0.5])
+            lazy.set_orders([-0.6, 0.2], scale=[2.0, 0.5])
+        assert ahead.step_with_rate(xk) == lazy.step_with_rate(xk)
+        ahead.advance()
+        if k % 7 == 0:
+            ahead.advance()
+    ahead.reset()
+    lazy.reset()
+    assert ahead.step_with_rate(x[0]) == lazy.step_with_rate(x[0])
+
+
 def test_reset_and_independent_signals():
     op = Derivative([0.2, 0.6], 1e-3, 2)
     a = stream(op, np.column_stack([np.ones(50), np.arange(50.0)]))

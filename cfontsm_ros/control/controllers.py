@@ -5,12 +5,14 @@ Every controller is built from a gain set validated against its :attr:`Controlle
 (per-joint arrays), and per tick::
 
     tau = ctrl.update(t, q, q_d, dq_d, ddq_d, dq=None, tau_applied=None)
+    ctrl.advance()  # optional, once the command has left: the next period's own history work
 
 ``t`` is the position sample's time stamp (s), used for the numerical derivatives; the tick
 itself is taken as one control period ``dt``. ``dq`` is the measured velocity if the caller has
 one (else differenced from ``q``); ``tau_applied`` is the torque really applied over the last
 period if the caller knows it (else this controller's own saturated output). The output is
-clamped to ``torque_limit`` per joint and always finite: a non-finite input raises
+clamped to ``torque_limit`` per joint and always finite (``update_list`` returns it as a list
+of floats, as a loop in plain Python uses it): a non-finite input raises
 :class:`NonFiniteInputError` before any state changes; a non-finite result raises
 :class:`NumericalFault`. Internal signals for logging are in :attr:`Controller.signals`.
 
@@ -136,6 +138,15 @@ class Controller:
 
         Afterwards :attr:`saturated` (bools) and :attr:`signals` (lists of floats) describe it.
         """
+        return np.array(self.update_list(t, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=tau_applied))
+
+    def advance(self) -> None:
+        """Do now what the next :meth:`update` would do before it needs its sample (the
+        fractional memories' sums, in the sliding-mode laws). Call it after the command has
+        left to keep that work off the sample-to-command path; else update() does it."""
+
+    def update_list(self, t: float, q, q_d, dq_d, ddq_d, *, dq=None, tau_applied=None) -> list:
+        """As :meth:`update`, returning the command as a new list of floats (N m)."""
         if not math.isfinite(t):
             raise NonFiniteInputError("t", t)
         names, values = _INPUTS, (q, q_d, dq_d, ddq_d)
@@ -156,7 +167,7 @@ class Controller:
         self.saturated = [x != y for x, y in zip(raw, tau)]
         self.signals["e"], self.signals["de"] = e, de
         self._tau = tau
-        return np.array(tau)
+        return tau[:]  # the TDE keeps tau as the applied torque
 
     # Subclass hooks: _build makes the parts once, _apply_gains configures them from gains.
     def _build(self) -> None:
@@ -223,6 +234,9 @@ class _SlidingModeTDC(_TDEController):
     def _reset(self) -> None:
         self._manifold.reset()
         super()._reset()
+
+    def advance(self) -> None:
+        self._manifold.advance()
 
     def _law(self, e, de, ddq_d, accepted):
         n_hat = self._estimate(accepted)

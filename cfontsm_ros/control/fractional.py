@@ -29,6 +29,11 @@ Unlike short-memory truncation, which loses an unbounded part of an integral
 
 The exponential grid does not depend on the order, so :meth:`GrunwaldLetnikov.set_orders`
 changes the orders and keeps the history exactly.
+
+Only ``w_0 x_k`` needs the new sample. :meth:`GrunwaldLetnikov.advance` does the rest of the
+next step beforehand (the history's sum, the tail's decay), so that a control loop can run it
+after its output has left and keep the sample-to-output path free of it; a step does it first
+if it was not called.
 """
 
 from __future__ import annotations
@@ -103,7 +108,7 @@ class GrunwaldLetnikov:
     first difference of the output divided by dt (so a sliding manifold built from this
     operator and its rate are consistent to rounding). Units: output is input units times
     s^-a; rate is input units times s^-(a+1). The signals share one dense sum, so a non-finite
-    sample makes every output non-finite until :meth:`reset`.
+    sample makes every output non-finite from the next step until :meth:`reset`.
     """
 
     def __init__(self, orders, dt: float, *, window: int = DEFAULT_WINDOW,
@@ -122,19 +127,19 @@ class GrunwaldLetnikov:
         self.n = orders.size
         self._r = np.exp(-_grid(self.window, self.tol, self.horizon)[0])
         n, nw, m = self.n, self.window, self._r.size
-        # One flat state, laid out so that a step is five numpy calls on contiguous memory
+        # One flat state, laid out so that advance() is five numpy calls on contiguous memory
         # (on a few signals each costs about a microsecond, strided or broadcast ones twice
         # that): [x leaving the window (n) | the window, oldest..newest, n per sample |
-        # the tail modes z_i, m per signal].
+        # the tail modes z_i, m per signal]. The newest sample's slot stays zero: its term
+        # w_0 x_k is added in plain Python by the step that brings it.
         self._state = st = np.zeros(n + nw * n + n * m)
-        self._shift_to, self._shift_from = st[:nw * n], st[n:n + nw * n]
-        self._newest, self._leaving = st[nw * n:n + nw * n], st[:n, None]
+        self._shift_to, self._shift_from = st[:nw * n - n], st[n:nw * n]
+        self._previous, self._leaving = st[nw * n - n:nw * n], st[:n, None]
         self._modes = st[n + nw * n:].reshape(n, m)
         self._rates = np.tile(self._r, (n, 1))
         self._out = np.zeros(2 * n)
-        self._out_rows = self._out.reshape(2, n)
+        self.reset()
         self.set_orders(orders)
-        self.rate = np.zeros(self.n)
 
     def set_orders(self, orders, scale=1.0) -> None:
         """Change the orders (and an output gain per signal, default 1); the history is kept,
@@ -168,27 +173,46 @@ class GrunwaldLetnikov:
             cols = np.concatenate(([i], n + i + n * np.arange(nw), n + nw * n + i * m + np.arange(m)))
             matrix[i, cols], matrix[n + i, cols] = coef[i, 0], coef[i, 1]
         self.orders, self._coef = orders, matrix  # only once every order's tail is built
+        newest = [nw * n + i for i in range(n)]  # the newest sample's columns: w_0 per signal
+        self._w0, self._w0_rate = matrix[:n, newest].diagonal().tolist(), matrix[n:, newest].diagonal().tolist()
+        if self._ready:  # advanced already: the history's sum again, with the new weights
+            self._history = np.dot(self._coef, self._state, out=self._out).tolist()
 
     def reset(self) -> None:
         """Forget the history (the signal is taken as zero before the next sample)."""
         self._state[:] = 0.0
+        self._last = [0.0] * self.n  # the newest sample, not yet in the state
+        self._ready = False
         self.rate = np.zeros(self.n)
+
+    def advance(self) -> None:
+        """Prepare the next step: everything but the next sample's own term (the tail's decay,
+        the window's shift, the history's sum). Idempotent until that step."""
+        if self._ready:
+            return
+        self._modes *= self._rates  # z_i = r_i z_i + x_out, for the step just taken
+        self._modes += self._leaving
+        self._shift_to[:] = self._shift_from  # the oldest sample moves to the x_out slot
+        self._previous[:] = self._last
+        self._history = np.dot(self._coef, self._state, out=self._out).tolist()
+        self._ready = True
 
     def step(self, x) -> np.ndarray:
         """Take one sample per signal (shape (n,)); return the operator's output (new array)."""
-        y, rate = self.step_with_rate(x)
+        y, rate = self.step_with_rate(np.broadcast_to(np.asarray(x, dtype=float), (self.n,)).tolist())
         self.rate = np.array(rate)
         return np.array(y)
 
-    def step_with_rate(self, x) -> list:
-        """As :meth:`step`, returning ``[outputs, rates]``, two lists of n floats (what a
-        per-joint loop in plain Python reads fastest)."""
-        self._shift_to[:] = self._shift_from  # the oldest sample moves to the x_out slot
-        self._newest[:] = x
-        np.dot(self._coef, self._state, out=self._out)
-        self._modes *= self._rates
-        self._modes += self._leaving
-        return self._out_rows.tolist()
+    def step_with_rate(self, x: list) -> list:
+        """As :meth:`step`, for a list of n floats (kept, not copied), returning ``[outputs,
+        rates]``, two lists of n floats (what a per-joint loop in plain Python reads fastest).
+        No numpy once :meth:`advance` has run (else it runs it first)."""
+        if not self._ready:
+            self.advance()
+        n, h = self.n, self._history
+        self._last, self._ready = x, False
+        return [[a + w * v for a, w, v in zip(h, self._w0, x)],
+                [a + w * v for a, w, v in zip(h[n:], self._w0_rate, x)]]
 
 
 def _check_order(order):

@@ -75,6 +75,10 @@ class Manifold:
         self._bank.reset()
         self._e0 = None
 
+    def advance(self) -> None:
+        """The next update's work that needs no new error (:meth:`GrunwaldLetnikov.advance`)."""
+        self._bank.advance()
+
     def update(self, e, de) -> tuple[list, list]:
         """Advance one period; return ``(s, v)`` with ``ds = dde + v`` (rad/s, rad/s^2)."""
         if self._e0 is None:

@@ -310,10 +310,10 @@ class ControllerNode(Node):
                 due = int(t * self.rate_hz) + 1 - self._periods  # ticks due by now, this one included
                 steps = min(max(due, 1), 5)
                 for _ in range(steps - 1):
-                    ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+                    ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 self._updates += steps
-                tau = ctrl.update(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied).tolist()
+                tau = ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 sig = ctrl.signals
                 check_tracking(self.joints, sig["e"], self._error_limit)
                 self._saturated_ticks += any(ctrl.saturated)
@@ -333,6 +333,7 @@ class ControllerNode(Node):
         if tau is not self._zero:
             self._pub_ref.publish(self._ref)
             self._pub_state.publish(self._state)
+            ctrl.advance()  # the next tick's history sums, now that the command has left
         self._stats.tick(start, ready, time.perf_counter(), latency)
 
     def _diagnostics(self) -> None:
