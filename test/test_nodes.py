@@ -179,6 +179,31 @@ def test_no_enable_while_nothing_subscribes_to_the_commands():
     assert lines == ["(False, 'not enabled: nothing subscribes to motor_torque_cmd yet')", "(True, 'running')"], p
 
 
+SIM_TIME = """
+import time, rclpy
+from rclpy.parameter import Parameter
+from cfontsm_ros.nodes.controller import ControllerNode
+rclpy.init(args=[])
+node = ControllerNode()
+for sim in (False, True, False):
+    ok = node.set_parameters([Parameter("use_sim_time", value=sim)])[0].successful
+    print(sim, ok, abs(node._now_ns() - time.time_ns()) < 1e9, abs(node._now_ns() - node.get_clock().now().nanoseconds) < 1e9)
+"""
+
+
+def test_the_tick_clock_follows_use_sim_time():
+    """The tick reads the system clock, or the ROS clock (no /clock here: 0) once use_sim_time
+    is set at run time, and the system clock again when it is cleared."""
+    import subprocess
+    import sys
+
+    from cfontsm_ros.demo import ros_env
+
+    env = ros_env() | {"ROS_DOMAIN_ID": str((int(os.environ["ROS_DOMAIN_ID"]) + 51) % 100 + 1)}
+    p = subprocess.run([sys.executable, "-c", SIM_TIME], env=env, capture_output=True, text=True, timeout=60)
+    assert p.stdout.split("\n")[:3] == ["False True True True", "True True False True", "False True True True"], p
+
+
 def test_bad_parameter_file_refuses_to_start(tmp_path):
     import subprocess
     import sys

@@ -195,6 +195,7 @@ class ControllerNode(Node):
         self._timeout = values["state_timeout"]
         self._error_limit = values["tracking_error_limit"]
         self._use_effort = values["tde_torque"] == "effort"
+        self._sim_time = self.get_parameter("use_sim_time").value  # rclpy's TimeSource follows it too
 
     # Inputs -----------------------------------------------------------------------------
     def _on_state(self, msg: JointState) -> None:
@@ -291,8 +292,7 @@ class ControllerNode(Node):
     def _now_ns(self) -> int:
         """ROS time (ns): the system clock's (2 µs sooner than rclpy's Clock.now) unless
         ``use_sim_time`` made it ROS time."""
-        clock = self.get_clock()
-        return clock.now().nanoseconds if clock.ros_time_is_active else time.time_ns()
+        return self.get_clock().now().nanoseconds if self._sim_time else time.time_ns()
 
     def _tick(self) -> None:
         start = time.perf_counter()
