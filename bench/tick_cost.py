@@ -9,7 +9,8 @@ checks (``_measure``), the reference, the law's ``update()``, the ``~/state`` ro
 together (``compute``, as the node's diagnostics count it), the law's ``advance()`` (the next
 period's history sums, which the tick runs after publishing), and the whole ``_tick()`` (which
 also publishes), the latter also as this thread's CPU time (equal to the wall time unless the
-thread was preempted). Three times: hot (ticks back to back), spun (a busy
+thread was preempted), and that tick's compute as the node itself counts it (``node compute``:
+tick start to command ready, the figure /diagnostics reports). Three times: hot (ticks back to back), spun (a busy
 wait of one period before each tick: the CPU never idles) and cold (sleeping one period before
 each tick, as the timer does: the CPU idles and other processes run in between). Spun against
 cold separates what waking from idle costs (on a VM, the vCPU halts) from what the tick
@@ -38,7 +39,8 @@ from cfontsm_ros.nodes.common import hold_cpu_dma_latency
 from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
 from cfontsm_ros.trajectory import Spline
 
-PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "advance", "whole tick", "tick CPU")
+PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "advance", "whole tick", "tick CPU",
+         "node compute")
 REFERENCE_LOOPS = 200
 
 
@@ -96,7 +98,8 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
         g, cpu = pc(), time.thread_time()
         node._tick()
         cpu, h = time.thread_time() - cpu, pc()
-        out[k] = (b - a, c - b, d - c, e - d, f - e, f - a, f2 - f, h - g, cpu)
+        own = node._stats._buf[(node._stats._i - 1) % len(node._stats._buf), 1]  # the tick's own count
+        out[k] = (b - a, c - b, d - c, e - d, f - e, f - a, f2 - f, h - g, cpu, own)
     us = out[ticks // 10:] * 1e6
     return {p: np.percentile(us[:, i], [50, 90, 99]) for i, p in enumerate(PARTS)}
 

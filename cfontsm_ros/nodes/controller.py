@@ -314,11 +314,7 @@ class ControllerNode(Node):
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 self._updates += steps
                 tau = ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
-                sig = ctrl.signals
-                check_tracking(self.joints, sig["e"], self._error_limit)
-                self._saturated_ticks += any(ctrl.saturated)
-                self._ref.position, self._ref.velocity, self._ref.effort = q_d, dq_d, ddq_d
-                self._state.data = [x for k in SIGNALS for x in sig.get(k, self._zero)]
+                check_tracking(self.joints, ctrl.signals["e"], self._error_limit)
                 latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
@@ -330,10 +326,14 @@ class ControllerNode(Node):
         self._stamp.sec, self._stamp.nanosec = divmod(now_ns, 1_000_000_000)
         self._cmd.effort = tau
         self._pub_cmd.publish(self._cmd)
-        if tau is not self._zero:
+        if tau is not self._zero:  # the command has left: the period's other outputs, the next one's sums
+            sig = ctrl.signals
+            self._saturated_ticks += any(ctrl.saturated)
+            self._ref.position, self._ref.velocity, self._ref.effort = q_d, dq_d, ddq_d
+            self._state.data = [x for k in SIGNALS for x in sig.get(k, self._zero)]
             self._pub_ref.publish(self._ref)
             self._pub_state.publish(self._state)
-            ctrl.advance()  # the next tick's history sums, now that the command has left
+            ctrl.advance()
         self._stats.tick(start, ready, time.perf_counter(), latency)
 
     def _diagnostics(self) -> None:
