@@ -1,12 +1,13 @@
 """Benchmark: the controller node's loop against a bare rclpy steady timer, per executor.
 
-    python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0] [--pin]
-                              [--cpu-dma-latency -1]
+    python bench/node_loop.py [--seconds 15] [--rate 1000] [--executors events,single] [--priority 0]
+                              [--middleware-priority 0] [--pin] [--cpu-dma-latency -1]
 
 For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant and the
 controller (cfontsm, enabled once sim_plant hears it) as separate processes, and beside them a bare node with only a
-steady timer at the same rate and the same executor, all at once on loopback. After
-``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
+steady timer at the same rate and the same executor, on loopback. The bare timer joins the
+graph before the controller is enabled (a participant joining a running loop is another test)
+and counts from one second after the enable. After ``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
 figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
 p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
 ratio of the controller's p99 period deviation to the bare timer's. The bare timer's callback
@@ -14,7 +15,8 @@ also times, as the controller times its compute, nothing (two clock reads) and a
 plain Python (200 multiply-adds, the tick_cost reference): this machine's floor for compute p99
 under the same load in the same run. Targets: rate >= 99 % of nominal; deviation ratio <= 1.25;
 compute p99 <= 100 µs. ``--priority N`` runs all three
-executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``). ``--pin`` gives the
+executor threads under SCHED_FIFO at N (the nodes' ``thread_priority``), ``--middleware-priority
+M`` their other threads (DDS) at M (``middleware_priority``). ``--pin`` gives the
 controller and the bare timer the last CPU (``cpu_affinity``, every thread) and sim_plant and
 this script the others, as a real-time PC would give the loop a core of its own.
 ``--cpu-dma-latency 0`` starts the controller with ``cpu_dma_latency`` 0: while it runs, idle
