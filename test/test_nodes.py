@@ -65,7 +65,9 @@ def test_plant_killed_gives_zero_torque(rec, nodes):
     plant, _ = start_loop(rec, nodes)
     rec.spin_for(1.0)
     plant.kill()
-    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 2.0, "zero torque after the plant died")
+    # 5 s, as for SIGSTOP: a plant killed while it holds its shared-memory port's lock holds
+    # the controller inside publish until Fast DDS's health check gives up (1 s each; README, "Safety")
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 5.0, "zero torque after the plant died")
     d = diag(rec)
     assert d["mode"] == "fault", d
 
