@@ -31,8 +31,13 @@ def enable(rec, timeout=20.0):
 
 
 def diag(rec, name="controller: loop"):
+    """The first status ``name`` made after this call. The controller's says when
+    (``steady_time_s``, this machine's monotonic clock): one published before a fault can
+    arrive after the fault's first zero command."""
+    since = time.perf_counter()
     rec.diagnostics.pop(name, None)
-    wait_for(rec, lambda: name in rec.diagnostics, 5.0, f"diagnostics '{name}'")
+    wait_for(rec, lambda: name in rec.diagnostics and float(rec.diagnostics[name].get("steady_time_s", "inf")) > since,
+             5.0, f"diagnostics '{name}'")
     return rec.diagnostics[name]
 
 
