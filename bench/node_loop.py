@@ -66,8 +66,8 @@ set_middleware_priority(node, middleware)
 ex.add_node(node)
 # Join the graph before the controller is enabled (a participant joining mid-run can stall
 # SCHED_FIFO peers), say so, then measure from one second after the script's "go" on stdin.
-settle = time.monotonic() + 1.0
-while time.monotonic() < settle:
+settle = pc() + 1.0
+while pc() < settle:
     ex.spin_once(timeout_sec=0.1)
 print("ready", flush=True)
 go = []

@@ -176,7 +176,7 @@ class GrunwaldLetnikov:
         newest = [nw * n + i for i in range(n)]  # the newest sample's columns: w_0 per signal
         self._w0, self._w0_rate = matrix[:n, newest].diagonal().tolist(), matrix[n:, newest].diagonal().tolist()
         if self._ready:  # advanced already: the history's sum again, with the new weights
-            self._history = np.dot(self._coef, self._state, out=self._out).tolist()
+            self._sum_history()
 
     def reset(self) -> None:
         """Forget the history (the signal is taken as zero before the next sample)."""
@@ -194,8 +194,13 @@ class GrunwaldLetnikov:
         self._modes += self._leaving
         self._shift_to[:] = self._shift_from  # the oldest sample moves to the x_out slot
         self._previous[:] = self._last
-        self._history = np.dot(self._coef, self._state, out=self._out).tolist()
+        self._sum_history()
         self._ready = True
+
+    def _sum_history(self) -> None:
+        """Outputs and rates of the next step but its ``w_0 x_k`` terms: the dense sum over the
+        state, whose newest-sample slot is zero."""
+        self._history = np.dot(self._coef, self._state, out=self._out).tolist()
 
     def step(self, x) -> np.ndarray:
         """Take one sample per signal (shape (n,)); return the operator's output (new array)."""
