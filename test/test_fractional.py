@@ -147,6 +147,30 @@ def test_tail_weights_accurate_to_horizon():
         assert np.max(np.abs(approx / gl_weight_exact(order, j) - 1)) <= 1e-6
 
 
+def test_tail_check_rejects_a_tail_off_by_more_than_tol():
+    """The check every new order passes: the tail as built passes; one off by 3 tol fails, and
+    so does an integral's with its slow lumped mode off by 0.2 %, which shows only beyond
+    j = 10^8 (a day at 1 kHz)."""
+    from cfontsm_ros.control.fractional import _check_tail, _tail
+    for order in (-0.6, 0.4):
+        _, c = _tail(order, 32, 1e-6, 2**34)
+        _check_tail(order, c, 32, 1e-6, 2**34)
+        slow = c.copy()
+        slow[0] *= 1.002
+        for bad in (c * (1 + 3e-6), slow) if order < 0 else (c * (1 + 3e-6),):
+            with pytest.raises(ValueError, match="misses tol"):
+                _check_tail(order, bad, 32, 1e-6, 2**34)
+
+
+def test_setting_what_is_set_builds_nothing():
+    op = GrunwaldLetnikov([0.3, -0.4], 1e-3, scale=[2.0, 1.0])
+    coef = op._coef
+    op.set_orders([0.3, -0.4], scale=[2.0, 1.0])
+    assert op._coef is coef
+    op.set_orders([0.3, -0.4], scale=[2.0, 1.5])
+    assert op._coef is not coef
+
+
 @pytest.mark.parametrize("bad", [0.0, 1.0, -0.1, 1.5, np.nan])
 def test_order_out_of_range_rejected(bad):
     with pytest.raises(ValueError, match="order"):

@@ -128,6 +128,8 @@ def test_parameter_sets_like_ros2_param_set(rec, nodes):
     assert values[0] == [42.0, 43.0]
     results, _ = set_params(rec, {"controller_type": "lqr"})
     assert not results[0].successful and "controller_type" in results[0].reason
+    results, _ = set_params(rec, {"pid.kp": [-1.0, 1.0]})  # a law that is not running is checked too
+    assert not results[0].successful and "pid.kp[0]" in results[0].reason, results[0].reason
 
 
 def test_running_refuses_a_b_change_and_faults_on_the_following_error(rec, nodes):

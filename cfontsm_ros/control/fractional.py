@@ -84,18 +84,28 @@ def _tail(order: float, window: int, tol: float, horizon: int) -> tuple[np.ndarr
     # (there s << 1, so the integrand is s^(1 + a) to rounding).
     q = np.exp(-h * (1.0 + order))
     c[0] = pref * h * s[0] ** (1.0 + order) / (1.0 - q)
-    _check_tail(order, s, c, window, tol, horizon)
+    _check_tail(order, c, window, tol, horizon)
     return np.exp(-s), c
 
 
-def _check_tail(order, s, c, window, tol, horizon):
+@lru_cache(maxsize=8)
+def _check_points(window: int, tol: float, horizon: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where the tail is checked, ``j``, and ``r_i^j`` there, with the rates as rounded to
+    float64 (what the recursion really uses). Order-independent: built once per grid, so a
+    new order's check costs a matrix-vector product."""
     j = np.unique(np.concatenate((
         np.arange(window, 8 * window),
         np.round(np.geomspace(window, horizon, 2000)),
     )))
-    log_r = np.log(np.exp(-s))  # the rates the recursion really uses
-    approx = np.exp(np.outer(j, log_r)) @ c
-    err = np.max(np.abs(approx / gl_weight_exact(order, j) - 1.0))
+    log_r = np.log(np.exp(-_grid(window, tol, horizon)[0]))
+    powers = np.exp(np.outer(j, log_r))
+    powers.flags.writeable = False
+    return j, powers
+
+
+def _check_tail(order, c, window, tol, horizon):
+    j, powers = _check_points(window, tol, horizon)
+    err = np.max(np.abs(powers @ c / gl_weight_exact(order, j) - 1.0))
     if not err <= tol:
         raise ValueError(f"exponential tail of order {order} misses tol {tol}: {err:.3g}")
 
@@ -111,7 +121,7 @@ class GrunwaldLetnikov:
     sample makes every output non-finite from the next step until :meth:`reset`.
     """
 
-    def __init__(self, orders, dt: float, *, window: int = DEFAULT_WINDOW,
+    def __init__(self, orders, dt: float, *, scale=1.0, window: int = DEFAULT_WINDOW,
                  tol: float = DEFAULT_TOL, horizon: int = DEFAULT_HORIZON):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
@@ -138,14 +148,17 @@ class GrunwaldLetnikov:
         self._modes = st[n + nw * n:].reshape(n, m)
         self._rates = np.tile(self._r, (n, 1))
         self._out = np.zeros(2 * n)
+        self.orders = self._scale = None
         self.reset()
-        self.set_orders(orders)
+        self.set_orders(orders, scale)
 
     def set_orders(self, orders, scale=1.0) -> None:
         """Change the orders (and an output gain per signal, default 1); the history is kept,
-        so the next output uses the whole past."""
+        so the next output uses the whole past. Setting what is set already costs nothing."""
         orders = np.broadcast_to(np.asarray(orders, dtype=float), (self.n,)).copy()
-        scale = np.broadcast_to(np.asarray(scale, dtype=float), (self.n,))
+        scale = np.broadcast_to(np.asarray(scale, dtype=float), (self.n,)).copy()
+        if np.array_equal(orders, self.orders) and np.array_equal(scale, self._scale):
+            return
         for a in orders:
             if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
                 raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
@@ -172,7 +185,7 @@ class GrunwaldLetnikov:
         for i in range(n):
             cols = np.concatenate(([i], n + i + n * np.arange(nw), n + nw * n + i * m + np.arange(m)))
             matrix[i, cols], matrix[n + i, cols] = coef[i, 0], coef[i, 1]
-        self.orders, self._coef = orders, matrix  # only once every order's tail is built
+        self.orders, self._scale, self._coef = orders, scale, matrix  # only once every tail is built
         newest = [nw * n + i for i in range(n)]  # the newest sample's columns: w_0 per signal
         self._w0, self._w0_rate = matrix[:n, newest].diagonal().tolist(), matrix[n:, newest].diagonal().tolist()
         if self._ready:  # advanced already: the history's sum again, with the new weights

@@ -46,22 +46,23 @@ class Manifold:
         self._integral = a2 is not None
         if not (self._derivative or self._integral):
             raise ValueError("a manifold needs a derivative term, an integral term or both")
-        self._bank = GrunwaldLetnikov(self._orders(l1, l2), dt)
+        self._bank = GrunwaldLetnikov(self._orders(l1, l2), dt, scale=self._per_input(a1, a2))
         self._joint = [k % n for k in range(self._bank.n)]  # joint of each operator input
         self._e0 = None
         self.set_gains(a1=a1, l1=l1, b1=b1, a2=a2, l2=l2, b2=b2)
 
+    def _per_input(self, derivative, integral):
+        """One value per operator input: the derivative term's joints, then the integral's."""
+        return np.concatenate([np.asarray(derivative, float)] * self._derivative +
+                              [np.asarray(integral, float)] * self._integral)
+
     def _orders(self, l1, l2):
-        return np.concatenate([np.asarray(l1, float)] * self._derivative +
-                              [np.asarray(l2, float) - 1.0] * self._integral)
+        return self._per_input(l1, np.asarray(l2, float) - 1.0)  # D^(l2-1): an integral
 
     def set_gains(self, *, a1=None, l1=None, b1=None, a2=None, l2=None, b2=None) -> None:
         """Set all gains of the terms this manifold has (arrays of n); the memory is kept."""
-        a = np.concatenate([np.asarray(a1, float)] * self._derivative +
-                           [np.asarray(a2, float)] * self._integral)
-        self._bank.set_orders(self._orders(l1, l2), scale=a)
-        self._b = np.concatenate([np.asarray(b1, float)] * self._derivative +
-                                 [np.asarray(b2, float)] * self._integral).tolist()
+        self._bank.set_orders(self._orders(l1, l2), scale=self._per_input(a1, a2))
+        self._b = self._per_input(b1, b2).tolist()
         self._set_offset()
 
     def _set_offset(self) -> None:

@@ -133,11 +133,13 @@ class ControllerNode(Node):
         prefix = kind + "."
         return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
 
-    def _check_all(self, values: dict) -> None:
-        """Raise ValueError naming the first bad parameter of the whole set."""
+    def _check_all(self, values: dict, kinds=CONTROLLERS) -> None:
+        """Raise ValueError naming the first bad parameter of the whole set (of the gains, those
+        of ``kinds``: the others were checked when they were set)."""
         if values["controller_type"] not in CONTROLLERS:
             raise ValueError(f"controller_type '{values['controller_type']}': one of {list(CONTROLLERS)}")
-        for kind, cls in CONTROLLERS.items():
+        for kind in kinds:
+            cls = CONTROLLERS[kind]
             try:
                 validate(cls.GAINS, self._gains(kind, values), self.n)
             except ParameterError as exc:
@@ -173,7 +175,8 @@ class ControllerNode(Node):
         values = self._values(params)
         changed = {prm.name for prm in params}
         try:
-            self._check_all(values)
+            touched = {name.partition(".")[0] for name in changed}
+            self._check_all(values, [kind for kind in CONTROLLERS if kind in touched])
             self._check_law(changed, values)
         except ValueError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
