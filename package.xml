@@ -6,14 +6,15 @@
   <description>
     TDE-based continuous fractional-order nonsingular terminal sliding mode (CFONTSM) control
     for a 2-DoF cable-driven arm: a ROS-free control core (streaming fractional operators, TDE,
-    CFONTSM and baselines), a cable-driven plant model with an offline comparison and tuner, and
-    the controller and sim_plant nodes.
+    CFONTSM and baselines), a cable-driven plant model with an offline comparison and tuner, the
+    controller and sim_plant nodes, and a CAN bridge (MIT mode and CiA 402) with a drive emulator.
   </description>
   <maintainer email="maintainers@cfontsm-ros.invalid">cfontsm_ros maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

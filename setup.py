@@ -12,6 +12,8 @@ ROS = [
     "ros-jazzy-std-srvs",
     "ros-jazzy-diagnostic-msgs",
     "ros-jazzy-trajectory-msgs",
+    "ros-jazzy-builtin-interfaces",
+    "ros-jazzy-rcl-interfaces",
 ]
 
 setup(

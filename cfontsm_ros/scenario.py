@@ -19,8 +19,15 @@ from .trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
-_PLANT_KEYS = {"payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit",
-               "actuator"}
+# the keys each section may have (a misspelt one would be ignored, its default used unseen)
+_SECTION_KEYS = {
+    "plant": {"payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit", "actuator"},
+    "plant.actuator": {"mode", "delay_steps", "lag_s"},
+    "disturbance": {"sinusoids", "steps"},
+    "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
+    "initial": {"q"},
+    "reference": {"type", "offset", "components", "waypoints", "move_s", "dwell_s", "file"},
+}
 
 
 @dataclass
@@ -45,12 +52,13 @@ class Scenario:
         if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
             path = config_dir() / "scenarios" / f"{path}.yaml"
         doc = yaml.safe_load(path.read_text()) or {}
-        unknown = set(doc) - _KEYS
-        if unknown:
-            raise ValueError(f"{path}: unknown keys {sorted(unknown)}; allowed {sorted(_KEYS)}")
-        unknown = set(doc.get("plant") or {}) - _PLANT_KEYS
-        if unknown:
-            raise ValueError(f"{path}: unknown plant keys {sorted(unknown)}; allowed {sorted(_PLANT_KEYS)}")
+        sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS},
+                    "plant.actuator": (doc.get("plant") or {}).get("actuator")}
+        for where, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
+            unknown = set(sections[where] or {}) - allowed
+            if unknown:
+                raise ValueError(f"{path}: unknown {where + ' ' if where else ''}keys {sorted(unknown)}; "
+                                 f"allowed {sorted(allowed)}")
         sc = cls(name=doc.get("name", path.stem), path=path,
                  **{k: doc[k] for k in _KEYS - {"name"} if k in doc and doc[k] is not None})
         sc.metrics_window = tuple(float(x) for x in sc.metrics_window)

@@ -19,12 +19,15 @@ class Mode(enum.Enum):
 
 class JointMap:
     """Picks the configured joints out of a message's ``name`` list, by name, never by order.
+    Other names are ignored (a joint_states may carry more joints), or with ``strict`` an
+    error (a command to a joint that is not there).
 
     The index is cached per distinct name list, so the per-tick cost is one comparison.
     """
 
-    def __init__(self, joints):
+    def __init__(self, joints, strict: bool = False):
         self.joints = list(joints)
+        self.strict = strict
         if not self.joints or len(set(self.joints)) != len(self.joints):
             raise ValueError(f"joints must be distinct names, got {self.joints}")
         self._names: tuple | None = None
@@ -43,6 +46,9 @@ class JointMap:
             missing = [j for j in self.joints if j not in names]
             if missing:
                 raise ValueError(f"joint(s) {missing} missing from {list(names)}")
+            unknown = [j for j in names if j not in self.joints] if self.strict else ()
+            if unknown:
+                raise ValueError(f"unknown joint(s) {unknown}; the joints are {self.joints}")
             if len(set(names)) != len(names):
                 raise ValueError(f"duplicate joint names in {list(names)}")
             self._order = tuple(names.index(j) for j in self.joints)
@@ -85,13 +91,14 @@ def check_state(jmap: JointMap, names, position, velocity, stamp: float, now: fl
     return q, dq, tau
 
 
-def check_tracking(joints, e, limit: float) -> None:
-    """Following error: ValueError naming the joint when ``|e|`` (rad, one per joint) exceeds
-    ``limit`` on any joint; ``limit`` 0 means none."""
-    over = [j for j, x in enumerate(e) if not abs(x) <= limit] if limit else ()
-    if over:  # name a NaN first, else the largest
-        j = next((i for i in over if e[i] != e[i]), max(over, key=lambda i: abs(e[i])))
-        raise ValueError(f"tracking error {e[j]:+.3f} rad on {joints[j]} over tracking_error_limit {limit:g} rad")
+def check_limit(joints, x, limits, quantity: str, bound: str, unit: str) -> None:
+    """ValueError naming the joint where ``|x|`` exceeds its limit (``x`` and ``limits`` one
+    per joint, in ``unit``; a limit of 0 means none): a NaN first, else the largest excess. For
+    example the following error ``e`` against ``tracking_error_limit``."""
+    over = [j for j, (v, lim) in enumerate(zip(x, limits)) if lim and not abs(v) <= lim]
+    if over:
+        j = next((i for i in over if x[i] != x[i]), max(over, key=lambda i: abs(x[i]) - limits[i]))
+        raise ValueError(f"{quantity} {x[j]:+.3f} {unit} on {joints[j]} over {bound} {limits[j]:g} {unit}")
 
 
 class LoopStats:

@@ -146,18 +146,33 @@ class Spline(Trajectory):
         bc = ([(1, np.asarray(v0, float)), (2, np.asarray(a0, float))], [(1, zero), (2, zero)])
         self._s = make_interp_spline(t, p, k=5, bc_type=bc)
         self.t0, self.t1 = float(t[0]), float(t[-1])
-        # For at(): per piece (between two distinct knots) and joint, the quintic's Taylor
-        # coefficients at the piece's left end, ascending, and those of its two derivatives.
+        # Per piece (between two distinct knots) and joint, the quintic's Taylor coefficients
+        # at the piece's left end, ascending, and those of its two derivatives: (pieces, n, k).
         knots = np.unique(self._s.t)
-        self._left = knots[:-1].tolist()
-        d = np.stack([self._s(knots[:-1], nu) / math.factorial(nu) for nu in range(6)])  # (6, pieces, n)
-        self._pieces = [[(c, [k * c[k] for k in range(1, 6)], [k * (k - 1) * c[k] for k in range(2, 6)])
-                         for c in d[:, i, :].T.tolist()] for i in range(d.shape[1])]
+        self._left, self._width = knots[:-1].tolist(), np.diff(knots)
+        c = np.stack([self._s(knots[:-1], nu) / math.factorial(nu) for nu in range(6)], axis=-1)
+        self._c1 = c[..., 1:] * np.arange(1, 6)
+        self._c2 = self._c1[..., 1:] * np.arange(1, 5)
+        # for at(): the same as lists, per piece a (c, c1, c2) per joint
+        self._pieces = [list(zip(*rows)) for rows in zip(c.tolist(), self._c1.tolist(), self._c2.tolist())]
 
     def sample(self, t):
         tt = np.clip(np.asarray(t, float), self.t0, self.t1)
         moving = (np.asarray(t) < self.t1)[..., None]
         return self._s(tt), self._s(tt, 1) * moving, self._s(tt, 2) * moving
+
+    def peaks(self, samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
+        """The largest ``|dq_d|`` and ``|ddq_d|`` per joint (rad/s, rad/s^2) over ``samples``
+        points per piece, both ends included (a quintic's peaks are smooth)."""
+        x = (self._width[:, None] * np.linspace(0.0, 1.0, samples))[:, None, :]  # (pieces, 1, samples), s
+        out = []
+        for c in (self._c1, self._c2):  # Horner, over every piece and sample at once
+            c = c[..., None]  # (pieces, n, k, 1): samples innermost, where numpy is fast
+            y = c[:, :, -1]
+            for k in range(c.shape[2] - 2, -1, -1):
+                y = y * x + c[:, :, k]
+            out.append(np.abs(y).max(axis=(0, 2)))
+        return out[0], out[1]
 
     def at(self, t: float) -> tuple[list, list, list]:
         tt = min(max(t, self.t0), self.t1)

@@ -1,6 +1,7 @@
 """Scenarios, trajectories, metrics, the comparison and the tuner, run as users would."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -27,10 +28,19 @@ def test_shipped_scenarios_load(name):
     assert sc.duration > 0 and sc.metrics_window[1] <= sc.duration
 
 
-def test_unknown_scenario_key_is_an_error(tmp_path):
+@pytest.mark.parametrize("body,key", [
+    ("plant: {stiffnes_scale: 0.5}", "unknown plant keys ['stiffnes_scale']"),
+    ("plant: {actuator: {mode: delay, delay: 3}}", "unknown plant.actuator keys ['delay']"),
+    ("sensors: {noise_std: 0.02}", "unknown sensors keys ['noise_std']"),
+    ("disturbance: {step: []}", "unknown disturbance keys ['step']"),
+    ("initial: {q0: [0.0, 0.0]}", "unknown initial keys ['q0']"),
+    ("reference: {type: min_jerk, waypoints: [[0, 0], [0.1, 0]], move: 1.0}", "unknown reference keys ['move']"),
+    ("duraton: 2.0", "unknown keys ['duraton']"),
+])
+def test_unknown_scenario_key_is_an_error(tmp_path, body, key):
     f = tmp_path / "bad.yaml"
-    f.write_text("name: bad\nduration: 1.0\nplant: {stiffnes_scale: 0.5}\n")
-    with pytest.raises(ValueError, match="stiffnes_scale"):
+    f.write_text(f"name: bad\nduration: 1.0\n{body}\n")
+    with pytest.raises(ValueError, match=re.escape(key)):
         Scenario.load(f)
 
 

@@ -341,7 +341,7 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
         good = dict(name=["joint2", "joint1"], effort=[0.5, 1.0])
         assert applied_after(good) == [1.0, 0.5]  # matched by name
         for bad in (dict(good, effort=[math.nan, 1.0]), dict(good, name=["joint2", "wrist"]),
-                    dict(good, effort=[1.0])):
+                    dict(good, effort=[1.0]), dict(name=["joint2", "joint1", "wrist"], effort=[0.5, 1.0, 2.0])):
             assert applied_after(bad) == [0.0, 0.0], bad
         assert applied_after(good, age=0.5) == [0.0, 0.0]  # 500 ms old: stale
         assert "old" in diag(rec, "sim_plant: plant")["command"]

@@ -1,6 +1,7 @@
 """Package layout a ROS 2 Jazzy user expects, and a control core free of ROS."""
 
 import configparser
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -32,6 +33,13 @@ def test_runtime_dependencies_declared_in_both_places():
                      "canopen-pip": "canopen"}  # keys of rosdistro's rosdep/python.yaml
     for rosdep, pip_name in rosdep_to_pip.items():
         assert rosdep in exec_deps and f'"{pip_name}' in setup
+    # every ROS package the nodes import: rosdep key in package.xml, PyPI wheel in the ros extra
+    imported = {m.group(1) for f in (ROOT / "cfontsm_ros").rglob("*.py")
+                for m in re.finditer(r"^\s*(?:from|import) (rclpy|\w+_(?:msgs|srvs|interfaces))\b",
+                                     f.read_text(), re.MULTILINE)}
+    assert {"rclpy", "sensor_msgs", "builtin_interfaces", "rcl_interfaces"} <= imported, imported
+    for name in imported:
+        assert name in exec_deps and f'"ros-jazzy-{name.replace("_", "-")}' in setup, name
     readme = (ROOT / "README.md").read_text()
     for pip_name in ("rosbags", "python-can-remote"):  # no rosdep key: named in package.xml, pip-installed
         assert f'"{pip_name}' in setup and pip_name in (ROOT / "package.xml").read_text()

@@ -80,13 +80,18 @@ def test_loop_stats():
     assert out["latency_p50_ms"] == pytest.approx(0.5)
 
 
-def test_following_error_names_the_joint():
-    from cfontsm_ros.supervisor import check_tracking
-    check_tracking(["joint1", "joint2"], np.array([0.1, -0.2]), 0.2)
-    check_tracking(["joint1", "joint2"], np.array([5.0, -5.0]), 0.0)  # 0: no limit
-    with pytest.raises(ValueError, match=r"tracking error -0.201 rad on joint2 over tracking_error_limit 0.2"):
-        check_tracking(["joint1", "joint2"], np.array([0.1, -0.201]), 0.2)
+def test_limits_name_the_joint():
+    from cfontsm_ros.supervisor import check_limit
+
+    def check(x, limits):
+        check_limit(["joint1", "joint2"], x, limits, "tracking error", "tracking_error_limit", "rad")
+    check([0.1, -0.2], [0.2, 0.2])
+    check([5.0, -5.0], [0.0, 0.0])  # 0: no limit
+    with pytest.raises(ValueError, match=r"tracking error -0.201 rad on joint2 over tracking_error_limit 0.2 rad"):
+        check([0.1, -0.201], [0.2, 0.2])
     with pytest.raises(ValueError, match="joint1"):
-        check_tracking(["joint1", "joint2"], np.array([np.nan, 0.0]), 0.2)
-    with pytest.raises(ValueError, match=r"\+0.500 rad on joint2"):  # the largest of those over
-        check_tracking(["joint1", "joint2"], [0.3, 0.5], 0.2)
+        check([np.nan, 0.0], [0.2, 0.2])
+    with pytest.raises(ValueError, match=r"\+0.500 rad on joint2"):  # the largest excess of those over
+        check([0.3, 0.5], [0.2, 0.2])
+    with pytest.raises(ValueError, match=r"\+0.300 rad on joint1 over tracking_error_limit 0.1"):  # per joint
+        check([0.3, 0.5], [0.1, 0.45])

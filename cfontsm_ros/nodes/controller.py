@@ -26,7 +26,7 @@ from trajectory_msgs.msg import JointTrajectory
 from ..config import controller_gains
 from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
-from ..supervisor import JointMap, LoopStats, Mode, check_state, check_tracking
+from ..supervisor import JointMap, LoopStats, Mode, check_limit, check_state
 from ..trajectory import BlendIn, Sinusoids, Spline
 from .common import (STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, loop_values,
                      publish_diagnostics, run, status)
@@ -34,6 +34,8 @@ from .recorder import start_recording
 
 SIGNALS = ("e", "s", "N_hat")
 TDE_TORQUE = ("effort", "command")
+# An effort over this many times torque_limit is a fault: the drives cannot have applied it
+EFFORT_MARGIN = 2.0
 
 
 def _stamp(msg) -> float:
@@ -58,6 +60,9 @@ class ControllerNode(Node):
         p("state_timeout", 0.02, descriptor("oldest usable joint state, s", 0.001, 1.0))
         p("tracking_error_limit", 0.25, descriptor(
             "largest |q_d - q| on any joint while running (following error), rad; 0 = none", 0.0, 10.0))
+        p("velocity_limit", 10.0, descriptor(
+            "largest |dq| on any joint while running (measured, else from the positions), rad/s; 0 = none",
+            0.0, 1000.0))
         p("tde_torque", "effort", descriptor(
             "torque the TDE takes as applied: effort (the joint state's, when it has one) or command "
             "(this node's own clamped output)", constraints=f"one of {list(TDE_TORQUE)}"))
@@ -72,6 +77,9 @@ class ControllerNode(Node):
             "largest |dq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s", 0.01, 100.0))
         p("trajectory.max_acceleration", 30.0, descriptor(
             "largest |ddq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s^2", 0.1, 1e4))
+        p("trajectory.max_points", 200, descriptor(
+            "most points a ~/joint_trajectory may have, else it is rejected (it is checked between two "
+            "ticks: about 10 µs per point here)", constraints=">= 1"))
         for kind, cls in CONTROLLERS.items():
             defaults = controller_gains(kind)
             for spec in cls.GAINS:
@@ -150,8 +158,25 @@ class ControllerNode(Node):
                 raise ValueError(f"parameter '{key}' = {list(values[key])}: needs {self.n} finite values")
         if not values["state_timeout"] > 0:
             raise ValueError(f"parameter 'state_timeout' = {values['state_timeout']}: must be > 0 s")
+        if not values["trajectory.max_points"] >= 1:
+            raise ValueError(f"parameter 'trajectory.max_points' = {values['trajectory.max_points']}: must be >= 1")
+        self._check_reference(values)
         if values["tde_torque"] not in TDE_TORQUE:
             raise ValueError(f"parameter 'tde_torque' = {values['tde_torque']!r}: one of {list(TDE_TORQUE)}")
+
+    def _check_reference(self, values: dict) -> None:
+        """The built-in reference within the trajectory limits: ``A w`` and ``A w^2`` are the
+        peaks of ``A sin(w t + phase)``'s velocity and acceleration."""
+        w = 2.0 * np.pi * np.asarray(values["reference.frequency_hz"], float)
+        a = np.abs(np.asarray(values["reference.amplitude"], float))
+        for what, peak, name, unit in (("velocity", a * w, "max_velocity", "rad/s"),
+                                       ("acceleration", a * w**2, "max_acceleration", "rad/s^2")):
+            limit = values[f"trajectory.{name}"]
+            j = int(np.argmax(peak / limit))
+            if not peak[j] <= limit:
+                raise ValueError(f"parameters 'reference.amplitude' and 'reference.frequency_hz': the reference "
+                                 f"asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over trajectory.{name} "
+                                 f"{limit:g} {unit}")
 
     def _check_law(self, changed: set, values: dict) -> None:
         """Raise ValueError if the law the set would run cannot be built, or if the set
@@ -188,15 +213,17 @@ class ControllerNode(Node):
     def _after_set(self, params) -> None:
         """Apply an accepted set at once (callbacks never run inside a tick)."""
         values = self._values()
-        self._apply_loop_settings(values)
         if values["controller_type"] != self._kind:
             self._kind, self._ctrl = values["controller_type"], self._trial
         elif any(prm.name.startswith(self._kind + ".") for prm in params):
             self._ctrl.set_gains(self._gains(self._kind, values))
+        self._apply_loop_settings(values)
 
     def _apply_loop_settings(self, values: dict) -> None:
         self._timeout = values["state_timeout"]
-        self._error_limit = values["tracking_error_limit"]
+        self._error_limits = [values["tracking_error_limit"]] * self.n
+        self._velocity_limits = [values["velocity_limit"]] * self.n
+        self._effort_limits = (EFFORT_MARGIN * self._ctrl.gains["torque_limit"]).tolist()
         self._use_effort = values["tde_torque"] == "effort"
         self._sim_time = self.get_parameter("use_sim_time").value  # rclpy's TimeSource follows it too
 
@@ -216,6 +243,8 @@ class ControllerNode(Node):
         self._age = now - stamp
         q, dq, effort = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, now,
                                     self._timeout, self._last_stamp, msg.effort if self._use_effort else ())
+        if effort is not None:  # what the drives cannot have applied: a glitch or another convention
+            check_limit(self.joints, effort, self._effort_limits, "effort", f"{EFFORT_MARGIN:g} x torque_limit", "N m")
         silent = steady - self._received  # stamps alone miss a frozen ROS clock (use_sim_time)
         if silent > self._timeout:
             raise ValueError(f"no joint_states received for {silent * 1e3:.1f} ms (limit "
@@ -243,7 +272,10 @@ class ControllerNode(Node):
         return True, "running"
 
     def _on_enable(self, request, response):
-        if request.data:
+        self._autostart = False  # the operator's word, either way, ends a pending autostart
+        if request.data and self._mode == Mode.RUNNING:  # no reset of the law mid-motion
+            response.success, response.message = True, "already running"
+        elif request.data:
             response.success, response.message = self._enable()
         else:
             self._mode, self._cause = Mode.DISABLED, ""
@@ -256,32 +288,33 @@ class ControllerNode(Node):
             self.get_logger().warning("joint_trajectory ignored: the controller is not running")
             return
         try:
-            idx = JointMap(self.joints).index(msg.joint_names)
+            idx = JointMap(self.joints, strict=True).index(msg.joint_names)
+            most = self.get_parameter("trajectory.max_points").value
+            if len(msg.points) > most:
+                raise ValueError(f"{len(msg.points)} points, over trajectory.max_points {most}")
             t_now = time.perf_counter() - self._t_enable
             rel = [p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
             if not rel or rel[0] <= 0.0 or any(b <= a for a, b in zip(rel, rel[1:])):
                 raise ValueError(f"time_from_start must be > 0 s and increasing, got {rel} (the "
                                  "spline starts from the reference now)")
-            pos = np.array([np.asarray(p.positions, float)[idx] for p in msg.points])
+            if any(len(p.positions) != len(msg.joint_names) for p in msg.points):
+                raise ValueError(f"every point needs {len(msg.joint_names)} positions, one per joint name")
+            pos = np.array([p.positions for p in msg.points], float)[:, idx]
             if not np.isfinite(pos).all():
                 raise ValueError("needs finite positions")
             times = [t_now + r for r in rel]
             q, dq, ddq = self._reference.sample(t_now)
             spline = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
-            self._check_limits(spline, [t_now] + times)
+            self._check_limits(spline)
             self._reference = spline
         except (ValueError, IndexError) as exc:
             self.get_logger().error(f"joint_trajectory rejected: {exc}")
 
-    def _check_limits(self, spline: Spline, times: list) -> None:
-        """ValueError naming the joint if the spline through ``times`` (s) asks more than the
-        trajectory limits; 64 samples per segment (a quintic's peaks are smooth)."""
-        t = np.concatenate([np.linspace(a, b, 64) for a, b in zip(times, times[1:])])
-        _, dq, ddq = spline.sample(t)
-        for what, v, name, unit in (("velocity", dq, "max_velocity", "rad/s"),
-                                    ("acceleration", ddq, "max_acceleration", "rad/s^2")):
+    def _check_limits(self, spline: Spline) -> None:
+        """ValueError naming the joint if the spline asks more than the trajectory limits."""
+        for what, peak, name, unit in zip(("velocity", "acceleration"), spline.peaks(),
+                                          ("max_velocity", "max_acceleration"), ("rad/s", "rad/s^2")):
             limit = self.get_parameter(f"trajectory.{name}").value
-            peak = np.abs(v).max(axis=0)
             j = int(np.argmax(peak / limit))
             if not peak[j] <= limit:
                 raise ValueError(f"it asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over "
@@ -317,7 +350,10 @@ class ControllerNode(Node):
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 self._updates += steps
                 tau = ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
-                check_tracking(self.joints, ctrl.signals["e"], self._error_limit)
+                sig = ctrl.signals
+                check_limit(self.joints, sig["e"], self._error_limits, "tracking error", "tracking_error_limit", "rad")
+                check_limit(self.joints, [a - b for a, b in zip(dq_d, sig["de"])], self._velocity_limits,
+                            "velocity", "velocity_limit", "rad/s")  # dq = dq_d - de: the law's
                 latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
@@ -330,7 +366,6 @@ class ControllerNode(Node):
         self._cmd.effort = tau
         self._pub_cmd.publish(self._cmd)
         if tau is not self._zero:  # the command has left: the period's other outputs, the next one's sums
-            sig = ctrl.signals
             self._saturated_ticks += any(ctrl.saturated)
             self._ref.position, self._ref.velocity, self._ref.effort = q_d, dq_d, ddq_d
             self._state.data = [x for k in SIGNALS for x in sig.get(k, self._zero)]

@@ -57,7 +57,7 @@ class SimPlantNode(Node):
         self.plant = reference_arm(**scales)
         self.actuator = Actuator(limit)
         self.encoder = Encoder(2, math.radians(res), math.radians(noise), seed)
-        self._jmap = JointMap(self.joints)
+        self._jmap = JointMap(self.joints, strict=True)  # commands: every name must be a joint
         self._cmd: JointState | None = None
         self._cause = "no command yet"
         self._stats = LoopStats(self.dt)

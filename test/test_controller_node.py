@@ -1,0 +1,147 @@
+"""The controller node's callbacks called directly, in this process: what enable, joint
+states, trajectories and parameter sets do to its mode and its commands. No other node runs;
+the command publisher is replaced by a list (the topic-level tests are in test_nodes.py)."""
+
+import os
+import time
+
+import pytest
+
+if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
+    pytest.importorskip("rclpy")
+
+from nodehelp import CFG  # noqa: E402
+
+
+class Commands:
+    """Stands in for the motor_torque_cmd publisher: keeps what was published."""
+
+    def __init__(self):
+        self.subscribers, self.sent = 1, []
+
+    def get_subscription_count(self):
+        return self.subscribers
+
+    def publish(self, msg):
+        self.sent.append(list(msg.effort))
+
+
+@pytest.fixture
+def controller():
+    """``controller(*overrides)``: a ControllerNode on controller.yaml and ``name:=value``
+    overrides, state_timeout 1 s (a stall of this machine is no fault here)."""
+    import rclpy
+
+    from cfontsm_ros.nodes.controller import ControllerNode
+    made = []
+
+    def make(*overrides):
+        args = ["--ros-args", "--params-file", str(CFG / "controller.yaml"), "-p", "state_timeout:=1.0"]
+        rclpy.init(args=args + [x for o in overrides for x in ("-p", o)])
+        node = ControllerNode()
+        node._pub_cmd = Commands()
+        made.append(node)
+        return node
+    yield make
+    for node in made:
+        node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def state(q=(-1.5708, 0.0), dq=(0.0, 0.0), effort=(0.0, 0.0)):
+    from sensor_msgs.msg import JointState
+    msg = JointState(name=["joint1", "joint2"], position=list(q), velocity=list(dq), effort=list(effort))
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 1_000_000_000)
+    return msg
+
+
+def enable(node, on=True):
+    from std_srvs.srv import SetBool
+    return node._on_enable(SetBool.Request(data=on), SetBool.Response())
+
+
+def run(node, ticks, **kw):
+    """``ticks`` periods, each with a new joint state; the commands published."""
+    for _ in range(ticks):
+        node._on_state(state(**kw))
+        time.sleep(0.001)
+        node._tick()
+    return node._pub_cmd.sent[-ticks:]
+
+
+def running(controller, *overrides):
+    node = controller(*overrides)
+    node._on_state(state())
+    assert enable(node).success
+    run(node, 20)
+    return node
+
+
+def test_disable_ends_a_pending_autostart(controller):
+    node = controller("autostart:=true")
+    node._pub_cmd.subscribers = 0  # nothing hears the commands yet: autostart waits
+    node._on_state(state())
+    assert node._mode.value == "disabled"
+    assert enable(node, False).success
+    node._pub_cmd.subscribers = 1
+    run(node, 5)
+    assert node._mode.value == "disabled"
+    assert all(c == [0.0, 0.0] for c in node._pub_cmd.sent)
+
+
+def test_enable_while_running_keeps_the_law_as_it_is(controller):
+    node = running(controller)
+    t_enable = node._t_enable
+    r = enable(node)
+    assert r.success and r.message == "already running"
+    assert node._t_enable == t_enable and node._mode.value == "running"
+
+
+@pytest.mark.parametrize("glitch,cause", [
+    ({"dq": (1e3, 0.0)}, "velocity +1000.000 rad/s on joint1 over velocity_limit 10 rad/s"),
+    ({"effort": (0.0, -1e6)}, "effort -1000000.000 N m on joint2 over 2 x torque_limit 20 N m"),
+])
+def test_an_implausible_velocity_or_effort_is_a_fault_not_a_torque(controller, glitch, cause):
+    node = running(controller)
+    assert run(node, 1, **glitch) == [[0.0, 0.0]]
+    assert node._mode.value == "fault" and cause in node._cause, node._cause
+    assert run(node, 5) == [[0.0, 0.0]] * 5  # until ~/enable
+
+
+def test_a_position_jump_is_a_velocity_fault_without_measured_velocities(controller):
+    node = running(controller)
+    run(node, 5, dq=())  # the law differences the positions
+    assert node._mode.value == "running"
+    assert run(node, 1, q=(-1.5708 + 0.1, 0.0), dq=()) == [[0.0, 0.0]]  # 0.1 rad in a period
+    assert "velocity" in node._cause and "velocity_limit" in node._cause, node._cause
+
+
+def test_a_built_in_reference_over_the_trajectory_limits_is_rejected(controller):
+    from rclpy.parameter import Parameter
+    node = controller()
+    r = node.set_parameters([Parameter("reference.frequency_hz", value=[5.0, 0.4])])[0]  # 15.7 rad/s
+    assert not r.successful and "reference.amplitude" in r.reason and "max_velocity" in r.reason, r.reason
+    r = node.set_parameters([Parameter("trajectory.max_acceleration", value=1.0)])[0]  # the default asks 2.5
+    assert not r.successful and "acceleration 2.53 rad/s^2 of joint2" in r.reason, r.reason
+    assert node.set_parameters([Parameter("reference.frequency_hz", value=[0.5, 0.4])])[0].successful
+
+
+def trajectory(names, points, dt=0.5):
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    return JointTrajectory(joint_names=names, points=[
+        JointTrajectoryPoint(positions=p, time_from_start=Duration(sec=int(dt * k), nanosec=int(dt * k % 1 * 1e9)))
+        for k, p in enumerate(points, start=1)])
+
+
+def test_trajectories_with_unknown_joints_or_too_many_points_are_rejected(controller):
+    from cfontsm_ros.trajectory import Spline
+    node = running(controller, "trajectory.max_points:=10")
+    before = node._reference
+    for msg in (trajectory(["joint1", "joint2", "wrist"], [[-1.5, 0.1, 0.0]]),
+                trajectory(["joint1", "joint2"], [[-1.5, 0.1]] * 11),
+                trajectory(["joint1", "joint2"], [[-1.5, 0.1, 0.0]])):  # a point with 3 positions
+        node._on_trajectory(msg)
+        assert node._reference is before
+    node._on_trajectory(trajectory(["joint2", "joint1"], [[0.1, -1.5]] * 10))
+    assert isinstance(node._reference, Spline)
