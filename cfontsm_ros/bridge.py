@@ -218,13 +218,26 @@ class Bridge:
         self.mode, self.cause = Mode.DISABLED, ""
         return True, f"cleared: {cause}; call enable to run"
 
+    def set_zero(self) -> tuple[bool, str]:
+        """MIT motors: make the present positions the motors' zero (theta = 0). That is the
+        joints' zero only with every ``offset`` 0 (q = direction (theta - offset) / ratio), so
+        it is refused otherwise, and while running."""
+        if self.mode is Mode.RUNNING:
+            return False, "disable before set_zero"
+        if self.tr.offset.any():
+            return False, (f"set_zero needs parameter 'offset' = 0 for every joint, got {self.tr.offset.tolist()} "
+                           "(the joint angle is direction (theta - offset) / ratio)")
+        why = self.drives.set_zero()
+        return not why, why or "present positions are the motors' zero"
+
     def send_zero(self) -> None:
         """Zero torque and the drives towards disabled, without polling or checking: what the
         node sends when a cycle raised (a fault is latched by the caller)."""
         self.last_torque = np.zeros(len(self.jmap.joints))
         self.drives.send(self.last_torque, enable=False)
 
-    def stop(self) -> None:
-        """Zero torque and leave the enabled state (at shutdown); the caller closes the bus."""
+    def stop(self) -> str:
+        """Zero torque and leave the enabled state (at shutdown); the caller closes the bus.
+        Returns what the drives could not do, for the caller's log, or an empty string."""
         self.mode = Mode.DISABLED
-        self.drives.stop()
+        return self.drives.stop()

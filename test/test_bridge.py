@@ -403,6 +403,7 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1), enable_timeout=3.0)
     r.enable()
     r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
+    r.run(0.5, until=lambda b: r.drives.state(1) == "fault")   # its EMCY comes before the statusword
     assert r.bridge.reset_fault()[0]
     r.run(0.02)
     ok, why = r.bridge.enable(True, time.monotonic())
@@ -477,3 +478,116 @@ def test_cia402_losing_tpdo1_alone_is_no_feedback(rig):
     r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
     _assert_safe(r, "no feedback from drive 7 (joint2)", answering=False)   # 7's statusword: frozen
     assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2 and not r.emu.tau_motor.any()
+
+
+def test_cia402_a_fault_after_the_reset_latches_within_the_reset_window(rig, monkeypatch):
+    """Reset edges go only to the drives in a 402 fault state at reset_fault. Drive 7 had a
+    warning EMCY (it stayed out of fault): once running again, a fault of its (no EMCY) must
+    latch, not be reset unseen while the window runs."""
+    monkeypatch.setattr("cfontsm_ros.can.cia402_drives.RESET_WINDOW", 30.0)
+    r = rig("cia402")
+    r.enable()
+    r.inject(can.Message(arbitration_id=0x080 + 7, data=bytes([0x10, 0x42, 0x08, 0, 0, 0, 0, 0]), is_extended_id=False))
+    r.run(0.5, tau=[0.5, 0.0], until=_until_fault)
+    assert "drive 7: EMCY 0x4210" in r.bridge.cause, r.bridge.cause
+    r.run(0.05)
+    assert r.bridge.reset_fault()[0]
+    r.enable()
+    go, watchdogs = [True], r.emu._watchdogs
+
+    def fault_7(t):            # in the emulator's thread, between its frames
+        if go and go.pop():
+            r.emu._state[1], r.emu.tau_motor[1] = cia402.State.FAULT, 0.0
+        watchdogs(t)
+
+    r.emu._watchdogs = fault_7
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "drive 7 in fault (statusword 0x0208)", answering=False)
+    assert r.emu._state[1] is cia402.State.FAULT        # no reset edge reached it
+
+
+@pytest.mark.parametrize("fail", ["once", "always"])
+def test_cia402_stop_leaves_operational_a_drive_whose_disable_did_not_go_out(rig, fail):
+    """stop() sends each disable again when python-can could not; a drive it never reached
+    stays NMT operational (PDOs and their deadline still apply), so its own watchdog removes
+    the torque it holds, and stop() names it."""
+    r = rig("cia402", drive_timeout_ms=100)
+    r.enable()
+    r.run(0.1, tau=[2.0, -1.0])
+    real_send, failed = r.buses[0].send, []
+
+    def lossy(msg, timeout=None):
+        if msg.arbitration_id == 0x200 + 7 and (fail == "always" or not failed):
+            failed.append(msg)
+            raise can.CanOperationError("Transmit buffer full")
+        return real_send(msg, timeout)
+
+    r.buses[0].send = lossy
+    why = r.bridge.stop()
+    r.buses[0].send = real_send
+    want, end = ["PRE-OPERATIONAL", "PRE-OPERATIONAL" if fail == "once" else "OPERATIONAL"], time.monotonic() + 2.0
+    while (r.emu.tau_motor.any() or [r.emu.nmt(i) for i in range(2)] != want) and time.monotonic() < end:
+        time.sleep(0.005)
+    assert r.emu.nmt(0) == "PRE-OPERATIONAL" and r.emu._state[0] is cia402.State.SWITCH_ON_DISABLED
+    assert not r.emu.tau_motor.any(), r.emu.tau_motor
+    if fail == "once":
+        assert why == "" and len(failed) == 1
+        assert r.emu.nmt(1) == "PRE-OPERATIONAL" and r.emu._state[1] is cia402.State.SWITCH_ON_DISABLED
+    else:
+        assert "drive(s) [7]: disable not sent (python-can send error on 0x207" in why, why
+        assert "left NMT operational; its RPDO deadline (100 ms) faults it" in why, why
+        assert r.emu.nmt(1) == "OPERATIONAL" and r.emu._state[1] is cia402.State.FAULT and r.emu.timeouts == 1
+
+
+@pytest.mark.parametrize("protocol", PROTOCOLS)
+def test_extended_id_and_remote_frames_are_no_replies(rig, protocol):
+    """A frame with a 29-bit id equal to a reply's 11-bit id, or a remote frame, is counted
+    as unexpected and ignored: the drives send 11-bit data frames."""
+    from cfontsm_ros.can import mit
+    from cfontsm_ros.can.cia402_drives import TPDO1, TPDO2
+    r = rig(protocol)
+    r.run(0.1)
+    d = r.drives
+    time.sleep(0.02)                    # the replies to the last cycle, taken before the frames
+    d.poll(time.monotonic())
+    before, count, state = d.position.copy(), d.unexpected_frames, d.state(0)
+    if protocol == "mit":
+        frames = [(0, mit.pack_reply(mit.MitRanges(), 3, 10.0, 0.0, 0.0))]
+    else:
+        frames = [(0x180 + 3, TPDO1.pack(0x0208, 10 ** 6)), (0x280 + 3, TPDO2.pack(0, 0))]
+    for cob, data in frames:
+        r.inject(can.Message(arbitration_id=cob, data=data, is_extended_id=True))
+    r.inject(can.Message(arbitration_id=frames[0][0], is_remote_frame=True, dlc=len(frames[0][1]), is_extended_id=False))
+    d.poll(time.monotonic())
+    assert d.unexpected_frames - count == len(frames) + 1, d.last_unexpected
+    assert d.last_unexpected.endswith(": a remote frame"), d.last_unexpected
+    assert abs(d.position[0] - before[0]) < 0.1 and d.state(0) == state, (d.position, d.state(0))
+
+
+def test_mit_torque_at_its_limit_never_goes_out_above_it(rig):
+    """1.0043 N m at the motor: the nearest 12-bit code decodes to 1.0066; the next one toward
+    zero goes out instead."""
+    r = rig("mit", torque_limit=[2 * 1.0043, 3 * 1.0043])     # ratio 2 and 3
+    r.enable()
+    r.run(0.03, tau=[50.0, -50.0])
+    limit = np.abs(r.tr.torque_to_motor(r.bridge.torque_limit))
+    tau = np.abs(r.emu.tau_motor)
+    assert (tau <= limit).all() and (tau > limit - 36 / 4095).all(), (tau, limit)
+
+
+def test_mit_stop_names_the_motors_it_could_not_take_out_of_motor_mode(rig):
+    from cfontsm_ros.can import mit
+    r = rig("mit")
+    r.enable()
+    real_send = r.buses[0].send
+
+    def no_exit(msg, timeout=None):
+        if bytes(msg.data) == mit.EXIT_MOTOR_MODE:
+            raise can.CanOperationError("Transmit buffer full")
+        return real_send(msg, timeout)
+
+    r.buses[0].send = no_exit
+    why = r.bridge.stop()
+    r.buses[0].send = real_send
+    assert why.startswith("MIT motor(s) [3, 7] may stay in motor mode: exit not sent (python-can send error"), why
+    assert r.bridge.stop() == ""

@@ -342,3 +342,23 @@ def test_a_failure_late_in_start_up_stops_the_drives_and_closes_the_bus(in_proce
             time.sleep(0.01)
         assert [a.emu.nmt(i) for i in range(2)] == ["PRE-OPERATIONAL"] * 2
     node.destroy_node()
+
+
+@pytest.mark.parametrize("offset", [[0.0, 0.0], [0.1, 0.0]])
+def test_mit_set_zero_only_with_every_offset_zero(in_process, offset):
+    """SET_ZERO makes the motors read 0 at the present pose, but the joint angle is
+    direction (theta - offset) / ratio: with an offset the joints, their soft limits and the
+    enable check would be off by -direction offset / ratio. So it is refused, naming it."""
+    from std_srvs.srv import Trigger
+    a = in_process("mit", offset=offset)
+    node = a.start()
+    a.run(0.1)
+    q = node.bridge.sample.q.copy()                      # hanging at rest: -pi/2, 0 (minus the offset)
+    r = node._on_set_zero(Trigger.Request(), Trigger.Response())
+    a.run(0.1)
+    if any(offset):
+        assert not r.success and "set_zero needs parameter 'offset' = 0 for every joint" in r.message, r.message
+        assert np.allclose(node.bridge.sample.q, q, atol=0.01) and not a.emu._zero.any()
+    else:
+        assert r.success, r.message
+        assert abs(q[0] + math.pi / 2) < 0.05 and np.allclose(node.bridge.sample.q, 0.0, atol=0.01)

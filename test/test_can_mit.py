@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cfontsm_ros.can.mit import (ENTER_MOTOR_MODE, EXIT_MOTOR_MODE, SET_ZERO, MitRanges,
-                                 from_uint, pack_command, pack_reply, pack_torque, unpack_reply)
+                                 from_uint, pack_command, pack_reply, pack_torque, unpack_command, unpack_reply)
 
 R = MitRanges()  # mini-cheetah ranges
 
@@ -75,3 +75,18 @@ def test_bad_reply_length_and_ranges():
         unpack_reply(R, bytes(8))
     with pytest.raises(ValueError, match="torque"):
         MitRanges(torque=(1.0, -1.0))
+
+
+def test_a_torque_limit_is_never_exceeded_by_the_code():
+    """Round to nearest can decode up to half a step beyond the limit (1.0043 -> 1.0066 N m);
+    with the limit given, the code is the next toward zero there, and clamps beyond it."""
+    step = 36 / 4095
+    assert unpack_command(R, pack_torque(R, 1.0043)[0])[4] > 1.0043    # the nearest code
+    for limit in np.linspace(step, 18.0, 2001):
+        for x in (limit, -limit):
+            got = unpack_command(R, pack_torque(R, x, limit)[0])[4]
+            assert abs(got) <= limit and abs(got - x) < step, (x, got)
+    data, clamped = pack_torque(R, 5.0, 1.0043)
+    assert clamped and 1.0043 - step < unpack_command(R, data)[4] <= 1.0043
+    assert pack_torque(R, 0.0, 1.0) == pack_torque(R, 0.0)    # zero: still code 2048, +18/4095
+    assert pack_torque(R, 0.5, 1.0) == pack_torque(R, 0.5)    # inside the limit: the nearest code

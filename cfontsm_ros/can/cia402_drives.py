@@ -13,9 +13,10 @@ receive thread stops and every cycle drains the bus itself, so nothing runs behi
 - SYNC (0x080) once a cycle, after the RPDOs; EMCY (0x080 + id) and heartbeat (0x700 + id)
 
 The 402 state machine moves one step per cycle (:func:`cia402.next_controlword`). A drive
-fault or an EMCY is latched in ``faults`` until :meth:`reset_faults`, which also sends the
-fault-reset edge to the drives that had one; a drive still in fault RESET_WINDOW s later is
-latched again. The bridge never resets a drive fault on its own.
+fault or an EMCY is latched in ``faults`` until :meth:`reset_faults`, which also sends
+fault-reset edges to the drives in a 402 fault state then, until each is first seen out of
+fault; one still in fault RESET_WINDOW s later is latched again, and a fault seen after (or on
+another drive) latches as always. The bridge never resets a drive fault on its own.
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
 # 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
 # the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
 RESET_WINDOW = 0.5
+STOP_TRIES = 3      # sends of each disable frame, and of the SYNC after them, at stop()
 FAULT_STATES = (State.FAULT, State.FAULT_REACTION_ACTIVE)
 
 
@@ -134,8 +136,7 @@ class Cia402Drives(Drives):
         self._cw = [cia402.DISABLE_VOLTAGE] * n
         self._syncs = 0                    # SYNCs sent
         self._tpdo1_sync = [-1] * n        # SYNCs sent when the newest unpaired TPDO1 came
-        self._resetting = [False] * n      # sending fault-reset edges, within RESET_WINDOW
-        self._reset_seen = [False] * n     # seen in fault since the reset
+        self._resetting = [False] * n      # in fault at reset_faults(), not yet seen out of it
         self._reset_at: float | None = None  # first poll after reset_faults(), time.monotonic()
         self._reset_cause = [""] * n       # each drive's fault before the reset
         self.heartbeat_at = np.full(n, -math.inf)  # time.monotonic() of the newest heartbeat
@@ -252,17 +253,15 @@ class Cia402Drives(Drives):
             st = _state(sw)
             faulted = st in FAULT_STATES
             if self._resetting[i]:
-                # the newest statusword may still be from before the fault: done once it was
-                # seen in fault and then out of it, or when the window is over
-                self._reset_seen[i] |= faulted
-                if (faulted or not self._reset_seen[i]) and now - self._reset_at <= RESET_WINDOW:
+                # the newest statusword may still be from before the reset edge
+                if faulted and now - self._reset_at <= RESET_WINDOW:
                     continue
-                self._resetting[i] = False
+                self._resetting[i] = False   # out of fault: a fault from now on latches
                 if faulted and not self.faults[i]:
                     before = f"; before it: {self._reset_cause[i]}" if self._reset_cause[i] else ""
                     self.faults[i] = (f"drive {self.ids[i]} still in fault (statusword 0x{sw:04X}) "
                                       f"{RESET_WINDOW * 1e3:.0f} ms after the fault reset{before}")
-            elif faulted and not self.faults[i]:
+            if faulted and not self.faults[i]:
                 emcy = f", {self.last_emcy[i]}" if self.last_emcy[i] else ""
                 self.faults[i] = f"drive {self.ids[i]} in fault (statusword 0x{sw:04X}){emcy}"
             elif st is None:
@@ -351,24 +350,35 @@ class Cia402Drives(Drives):
         return st.value if st else f"invalid statusword 0x{sw:04X}"
 
     def reset_faults(self) -> None:
-        """Clear the latched faults; send fault-reset edges to the drives that had one, until
-        they leave fault or for RESET_WINDOW s; a drive still in fault then is latched again,
-        with the cause it had before."""
+        """Clear the latched faults; send fault-reset edges to the drives in a 402 fault state
+        now, until each is first seen out of fault or for RESET_WINDOW s; one still in fault
+        then is latched again, with the cause it had before."""
         n = len(self.ids)
         self._reset_cause = list(self.faults)
-        self._resetting = [bool(f) or _state(sw) in FAULT_STATES
-                           for f, sw in zip(self.faults, self._status)]
-        self._reset_seen = [False] * n
+        self._resetting = [_state(sw) in FAULT_STATES for sw in self._status]
         self._reset_at = None
         super().reset_faults()
         self.last_emcy = [""] * n
 
-    def stop(self) -> None:
-        """Disable, then NMT pre-operational: PDOs (and their deadline) no longer apply, so
-        the drives do not fault on the commands stopping."""
-        self.send(np.zeros(len(self.ids)), enable=False)
-        for node in self.nodes:
-            node.nmt.state = "PRE-OPERATIONAL"
+    def stop(self) -> str:
+        """Disable (controlword 0x00, zero torque, then a SYNC: RPDO1 is synchronous), then NMT
+        pre-operational, where PDOs (and their deadline) no longer apply, so the drives do not
+        fault on the commands stopping. Only a drive whose disable went out (STOP_TRIES tries)
+        is switched: any other stays operational, so its RPDO deadline faults it; returns
+        which, or an empty string."""
+        sent = [any(self._send(0x200 + nid, RPDO1.pack(cia402.DISABLE_VOLTAGE, 0)) for _ in range(STOP_TRIES))
+                for nid in self.ids]
+        if not any(self._send(SYNC_ID, b"") for _ in range(STOP_TRIES)):
+            sent = [False] * len(self.ids)
+        for node, ok in zip(self.nodes, sent):
+            if ok:
+                node.nmt.state = "PRE-OPERATIONAL"
+        left = [nid for nid, ok in zip(self.ids, sent) if not ok]
+        if not left:
+            return ""
+        watch = (f"its RPDO deadline ({self.drive_timeout_ms} ms) faults it" if self.drive_timeout_ms
+                 else "no RPDO deadline (drive_timeout_ms 0): it may keep its last torque")
+        return f"CiA 402 drive(s) {left}: disable not sent ({self.bus_error}), left NMT operational; {watch}"
 
 
 def _state(statusword: int | None) -> State | None:

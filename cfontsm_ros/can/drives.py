@@ -46,7 +46,7 @@ class Drives:
         self.frames_in = np.zeros(n, dtype=np.int64)
         self.faults = [""] * n                # drive-reported fault, until reset_faults()
         self.bus_error = ""                   # newest bus error, until reset_faults()
-        self.unexpected_frames = 0            # unknown ids or wrong lengths, ignored
+        self.unexpected_frames = 0            # unknown or extended ids, remote frames, wrong lengths: ignored
         self.last_unexpected = ""             # the newest of them: id, length, data, why
         self.bits = 0                         # bits on the wire sent and received, worst-case stuffing
         self.frames_out = 0
@@ -74,19 +74,24 @@ class Drives:
         """Raise ValueError naming the parameter when the joint-side limits (N m, rad/s, rad)
         do not fit what the protocol carries; the default protocol has nothing to check."""
 
-    def stop(self) -> None:
-        """Zero torque and leave the enabled state, at shutdown."""
+    def stop(self) -> str:
+        """Zero torque and leave the enabled state, at shutdown; returns what could not be
+        done (which drives, why), or an empty string."""
         raise NotImplementedError
 
     # -- shared ---------------------------------------------------------------------------
     def poll(self, now: float) -> None:
-        """Take every frame that has arrived, without blocking. ``now`` is time.monotonic()."""
+        """Take every frame that has arrived, without blocking. ``now`` is time.monotonic().
+        The drives send data frames with 11-bit ids: an extended-id or a remote frame is no
+        reply, whatever its id, and is counted as unexpected."""
         try:
             while (msg := self.bus.recv(0.0)) is not None:
                 self.bits += frame_bits(min(msg.dlc, 8))
                 if msg.is_error_frame:
                     self.bus_error = describe_error_frame(msg)
-                elif not msg.is_remote_frame:
+                elif msg.is_extended_id or msg.is_remote_frame:
+                    self._unexpected(msg, "an extended (29-bit) id" if msg.is_extended_id else "a remote frame")
+                else:
                     self._on_frame(msg, now)
         except can.CanError as exc:
             self.bus_error = f"python-can receive error: {exc}"

@@ -10,10 +10,10 @@ a joint-side encoder (as a dual-loop drive does), the link angle ``q`` scaled th
 so one transmission setting serves both.
 
 Each drive keeps its own watchdog on the master, as a drive on the arm should: a CiA 402 drive
-faults (EMCY 0x8250, torque off) when no RPDO came within RPDO1's event timer 0x1400:05 (which
-the master writes), an MIT motor applies zero torque when no frame came within
-``mit_can_timeout`` (the motors' own CAN-timeout setting; the protocol cannot set it) until the
-next one. So a stalled master leaves no torque held.
+in NMT operational faults (EMCY 0x8250, torque off) when no RPDO came within RPDO1's event
+timer 0x1400:05 (which the master writes), an MIT motor applies zero torque when no frame came
+within ``mit_can_timeout`` (the motors' own CAN-timeout setting; the protocol cannot set it)
+until the next one. So a stalled master leaves no torque held.
 
 Faults are injected by :class:`Faults`. Times are seconds since :meth:`DriveEmulator.start`.
 """
@@ -225,12 +225,13 @@ class DriveEmulator:
                 if self._motor_mode[i] and self.tau_motor[i] != 0.0:
                     self.timeouts += 1
                     self.tau_motor[i] = 0.0
-            elif self._state[i] is State.OPERATION_ENABLED:  # this drive raises it only there
-                    self.timeouts += 1
-                    self._state[i] = State.FAULT
-                    self.tau_motor[i] = 0.0
-                    if not self.silent:  # a drive cut off the bus faults all the same, unheard
-                        self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
+            # only in operation enabled; in NMT pre-operational PDOs and their deadline do not apply
+            elif self._state[i] is State.OPERATION_ENABLED and self.nmt(i) == "OPERATIONAL":
+                self.timeouts += 1
+                self._state[i] = State.FAULT
+                self.tau_motor[i] = 0.0
+                if not self.silent:  # a drive cut off the bus faults all the same, unheard
+                    self.nodes[i].emcy.send(EMCY_RPDO_TIMEOUT, 0x11)  # communication error
 
     def _on_write(self, i: int, index: int, subindex: int, data: bytes) -> None:
         """An SDO write from the master: keep RPDO1's event timer (ms) as drive i's deadline;

@@ -41,14 +41,15 @@ class VirtualArm:
         self._thread = threading.Thread(target=self.emulator.run, kwargs=dict(should_stop=self._stop.is_set),
                                         daemon=True)
         self._thread.start()
-        if protocol == "mit":
-            self.drives = MitDrives(self.buses[0], NODE_IDS, [mit.MitRanges()] * 2)
-        else:
-            self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
-                                       [10.0, 5.0], rate_hz, drive_timeout_ms=drive_timeout_ms)
         kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
                   position_upper=[3.0, 3.0], feedback_timeout=0.05, drive_timeout=drive_timeout_ms * 1e-3)
         kw.update(limits)
+        if protocol == "mit":
+            self.drives = MitDrives(self.buses[0], NODE_IDS, [mit.MitRanges()] * 2,
+                                    abs(self.tr.torque_to_motor(kw["torque_limit"])))
+        else:
+            self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
+                                       [10.0, 5.0], rate_hz, drive_timeout_ms=drive_timeout_ms)
         try:
             self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
             self.bridge.start()

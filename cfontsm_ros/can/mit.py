@@ -13,7 +13,11 @@ Each value maps linearly onto an unsigned integer, ``x_int = (x - x_min) (2^bits
 (x_max - x_min)``, rounded to nearest. The ranges depend on the motor model and firmware
 (mini-cheetah: position +-12.5 rad, velocity +-65 rad/s, kp 0-500, kd 0-5, torque +-18 N m), so
 they are a parameter. Values outside their range are clamped, never wrapped; non-finite values
-are refused. Units are the motor's: rad, rad/s, N m on the motor side of the reducer.
+are refused. A command's torque may also get a limit: it is clamped to it, and its code never
+decodes to a magnitude above it (the next code toward zero where the nearest would). With a
+symmetric range no code decodes to 0: zero torque goes out as code 2048, which decodes to
++x_max / 4095 (0.0044 N m for +-18 N m). Units are the motor's: rad, rad/s, N m on the motor
+side of the reducer.
 """
 
 from __future__ import annotations
@@ -43,13 +47,19 @@ class MitRanges:
                 raise ValueError(f"MIT range '{name}' = {(lo, hi)}: need finite min < max")
 
 
-def to_uint(x: float, lo: float, hi: float, bits: int) -> tuple[int, bool]:
-    """``x`` as an unsigned ``bits``-bit integer over ``[lo, hi]``; also whether it was clamped."""
+def to_uint(x: float, lo: float, hi: float, bits: int, limit: float = math.inf) -> tuple[int, bool]:
+    """``x`` as an unsigned ``bits``-bit integer over ``[lo, hi]``; also whether it was clamped.
+    ``limit``: clamp to +-limit too, and never a code that decodes to a magnitude above it
+    (a limit under the zero code's value, x_max / 4095 for a symmetric range, cannot be kept)."""
     if not math.isfinite(x):
         raise ValueError(f"non-finite value {x!r} cannot be encoded")
-    clamped = min(max(x, lo), hi)
+    clamped = min(max(x, lo, -limit), hi, limit)
     top = (1 << bits) - 1
-    return min(int((clamped - lo) * top / (hi - lo) + 0.5), top), clamped != x
+    code = min(int((clamped - lo) * top / (hi - lo) + 0.5), top)
+    value = from_uint(code, lo, hi, bits)
+    if abs(value) > limit:  # rounded outward: one step toward zero is within it
+        code += -1 if value > 0 else 1
+    return code, clamped != x
 
 
 def from_uint(x_int: int, lo: float, hi: float, bits: int) -> float:
@@ -57,21 +67,23 @@ def from_uint(x_int: int, lo: float, hi: float, bits: int) -> float:
 
 
 def pack_command(r: MitRanges, position: float, velocity: float, kp: float, kd: float,
-                 torque: float) -> tuple[bytes, bool]:
-    """The 8 data bytes of a command, and whether any value had to be clamped."""
+                 torque: float, torque_limit: float = math.inf) -> tuple[bytes, bool]:
+    """The 8 data bytes of a command, and whether any value had to be clamped (to its range,
+    or the torque to +-``torque_limit``, N m)."""
     p, c1 = to_uint(position, *r.position, 16)
     v, c2 = to_uint(velocity, *r.velocity, 12)
     kp_i, c3 = to_uint(kp, *r.kp, 12)
     kd_i, c4 = to_uint(kd, *r.kd, 12)
-    t, c5 = to_uint(torque, *r.torque, 12)
+    t, c5 = to_uint(torque, *r.torque, 12, torque_limit)
     data = bytes([p >> 8, p & 0xFF, v >> 4, ((v & 0xF) << 4) | (kp_i >> 8), kp_i & 0xFF,
                   kd_i >> 4, ((kd_i & 0xF) << 4) | (t >> 8), t & 0xFF])
     return data, c1 or c2 or c3 or c4 or c5
 
 
-def pack_torque(r: MitRanges, torque: float) -> tuple[bytes, bool]:
-    """Pure torque control: kp = kd = 0, the torque as feed-forward (position and velocity 0)."""
-    return pack_command(r, 0.0, 0.0, 0.0, 0.0, torque)
+def pack_torque(r: MitRanges, torque: float, limit: float = math.inf) -> tuple[bytes, bool]:
+    """Pure torque control: kp = kd = 0, the torque (N m, within +-``limit``) as feed-forward
+    (position and velocity 0)."""
+    return pack_command(r, 0.0, 0.0, 0.0, 0.0, torque, limit)
 
 
 def unpack_reply(r: MitRanges, data: bytes) -> tuple[int, float, float, float]:

@@ -23,15 +23,19 @@ REST, ENTERING, MOTOR = "rest", "entering motor mode", "motor mode"
 class MitDrives(Drives):
     protocol = "mit"
 
-    def __init__(self, bus: can.BusABC, node_ids, ranges, reply_id: int = 0):
+    def __init__(self, bus: can.BusABC, node_ids, ranges, torque_limit, reply_id: int = 0):
+        """``ranges``: one :class:`mit.MitRanges` per motor; ``torque_limit``: N m per motor
+        (motor side), no torque code sent decodes to a magnitude above it."""
         super().__init__(bus, node_ids)
         self.ranges = list(ranges)
-        if len(self.ranges) != len(self.ids):
-            raise ValueError(f"need one MIT range set per motor, got {len(self.ranges)} for {len(self.ids)}")
+        self.torque_limit = np.asarray(torque_limit, float)
+        if len(self.ranges) != len(self.ids) or self.torque_limit.shape != (len(self.ids),):
+            raise ValueError(f"need one MIT range set and torque limit per motor, got {len(self.ranges)} "
+                             f"and {self.torque_limit.tolist()} for {len(self.ids)}")
         self.reply_id = int(reply_id)
         self._index = {m: i for i, m in enumerate(self.ids)}
         self._mode = [REST] * len(self.ids)
-        self.clamped = 0   # commands the range clamped (should stay 0: the bridge limits first)
+        self.clamped = 0   # commands the range or the limit clamped (should stay 0: the bridge limits first)
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
         if msg.arbitration_id != self.reply_id or len(msg.data) != 6:
@@ -59,7 +63,7 @@ class MitDrives(Drives):
                     self._mode[i] = REST
             else:
                 t = float(torque[i]) if enable and self._mode[i] == MOTOR else 0.0
-                data, clamped = mit.pack_torque(self.ranges[i], t)
+                data, clamped = mit.pack_torque(self.ranges[i], t, self.torque_limit[i])
                 self.clamped += clamped
                 self._send(motor, data)
 
@@ -96,5 +100,7 @@ class MitDrives(Drives):
             self._send(motor, mit.SET_ZERO)
         return ""
 
-    def stop(self) -> None:
+    def stop(self) -> str:
         self.send(np.zeros(len(self.ids)), enable=False)
+        left = [m for m, mode in zip(self.ids, self._mode) if mode != REST]
+        return f"MIT motor(s) {left} may stay in motor mode: exit not sent ({self.bus_error})" if left else ""

@@ -87,10 +87,10 @@ class BridgeNode(Node):
     def _start(self, hw, limits, timeouts) -> None:
         """Drives and bridge (configuring the drives, blocking), then the node's interfaces."""
         n = len(hw.joints)
+        motor_limit = abs(hw.transmission.torque_to_motor(limits["torque_limit"])).tolist()  # N m, motor side
         if hw.protocol == "mit":
-            drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, hw.mit_reply_id)
+            drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, motor_limit, hw.mit_reply_id)
         else:
-            motor_limit = [t / r for t, r in zip(limits["torque_limit"], hw.transmission.ratio)]
             drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
                                   motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
         self.drives = drives
@@ -157,11 +157,8 @@ class BridgeNode(Node):
         return response
 
     def _on_set_zero(self, request, response):
-        if self.bridge.mode is Mode.RUNNING:
-            response.success, response.message = False, "disable before set_zero"
-        else:
-            why = self.drives.set_zero()
-            response.success, response.message = not why, why or "present positions are the motors' zero"
+        response.success, response.message = self.bridge.set_zero()
+        self.get_logger().info(f"set_zero: {response.message}")
         return response
 
     # -- the cycle ---------------------------------------------------------------------------
@@ -246,8 +243,8 @@ class BridgeNode(Node):
     def safe_stop(self) -> None:
         """Zero torque, leave motor mode or disable operation, then close the bus."""
         try:
-            if self.bridge is not None:
-                self.bridge.stop()
+            if self.bridge is not None and (why := self.bridge.stop()):
+                self.get_logger().error(f"stop: {why}")
         finally:
             time.sleep(0.01)
             self.bus.shutdown()
