@@ -92,13 +92,16 @@ def test_torque_and_feedback_through_the_transmission(rig, protocol):
     assert np.allclose(r.bridge.sample.q, r.emu.plant.th, atol=2e-3)
     r.enable()
     tau = np.array([2.0, -1.2])    # joint side, N m
-    r.run(0.03, tau=tau)
     expected_motor = np.array([1 * 2.0 / 2.0, -1 * -1.2 / 3.0])   # direction tau / ratio
     step = 36.0 / 4095 if protocol == "mit" else np.array(RATED) / 1e6
+    # until applied and reported back (usually 2-3 cycles; the emulator's thread may be late here)
+    r.run(1.0, tau=tau, until=lambda b: np.allclose(r.emu.tau_motor, expected_motor, atol=step)
+          and np.allclose(b.sample.tau, tau, atol=3 * 3 * np.max(step)))
     assert np.allclose(r.emu.tau_motor, expected_motor, atol=step)
     assert np.allclose(r.bridge.sample.tau, tau, atol=3 * 3 * np.max(step))
-    assert np.allclose(r.bridge.sample.q, r.emu.plant.th, atol=0.02)
+    r.run(1.0, tau=tau, until=lambda b: b.sample.dq[0] != 0.0)
     assert np.sign(r.bridge.sample.dq[0]) == 1.0        # positive joint torque, positive motion
+    assert np.allclose(r.bridge.sample.q, r.emu.plant.th, atol=0.02)
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
