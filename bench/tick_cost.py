@@ -84,11 +84,11 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
         a = pc()
         now_ns = node._now_ns()
         b = pc()
-        stamp, q, dq, applied = node._measure(now_ns * 1e-9, a)
+        stamp, t_sample, q, dq, applied = node._measure(now_ns * 1e-9, a)
         c = pc()
         q_d, dq_d, ddq_d = node._reference.at(a - node._t_enable)
         d = pc()
-        node._ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+        node._ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
         [x for s in SIGNALS for x in node._ctrl.signals.get(s, node._zero)]
         f = pc()

@@ -14,7 +14,6 @@ from bisect import bisect_right
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 
 class Trajectory:
@@ -97,25 +96,6 @@ class MinimumJerk(Trajectory):
         return p0 + d * s, d * ds, d * dds
 
 
-class CsvTrajectory(Trajectory):
-    """Positions from a CSV file of columns ``t, q1, q2, ...`` (s, rad; a header line is
-    allowed), through a cubic spline with zero velocity at both ends; holds the ends."""
-
-    def __init__(self, path):
-        data = np.loadtxt(Path(path), delimiter=",", comments="#", ndmin=2,
-                          skiprows=_header_lines(path))
-        if data.shape[0] < 2 or data.shape[1] < 2 or np.any(np.diff(data[:, 0]) <= 0):
-            raise ValueError(f"{path}: need >= 2 rows of t, q1, ..., with increasing t")
-        self.t0, self.t1 = data[0, 0], data[-1, 0]
-        self._spline = CubicSpline(data[:, 0], data[:, 1:], bc_type="clamped")
-
-    def sample(self, t):
-        tt = np.clip(np.asarray(t, float), self.t0, self.t1)
-        inside = ((np.asarray(t) >= self.t0) & (np.asarray(t) <= self.t1))[..., None]
-        q = self._spline(tt)
-        return q, self._spline(tt, 1) * inside, self._spline(tt, 2) * inside
-
-
 def _header_lines(path) -> int:
     first = Path(path).read_text().lstrip().split("\n", 1)[0]
     try:
@@ -190,6 +170,20 @@ def _horner(c: list, x: float) -> float:
     for a in reversed(c):
         y = y * x + a
     return y
+
+
+class CsvTrajectory(Spline):
+    """Positions from a CSV file of columns ``t, q1, q2, ...`` (s, rad; a header line is
+    allowed), through the quintic :class:`Spline` from rest to rest (the acceleration is
+    continuous, zero at both ends); holds the ends."""
+
+    def __init__(self, path):
+        data = np.loadtxt(Path(path), delimiter=",", comments="#", ndmin=2,
+                          skiprows=_header_lines(path))
+        if data.shape[0] < 2 or data.shape[1] < 2 or np.any(np.diff(data[:, 0]) <= 0):
+            raise ValueError(f"{path}: need >= 2 rows of t, q1, ..., with increasing t")
+        rest = np.zeros(data.shape[1] - 1)
+        super().__init__(data[:, 0], data[:, 1:], rest, rest)
 
 
 class BlendIn(Trajectory):

@@ -48,10 +48,10 @@ def controller():
     rclpy.try_shutdown()
 
 
-def state(q=(-1.5708, 0.0), dq=(0.0, 0.0), effort=(0.0, 0.0)):
+def state(q=(-1.5708, 0.0), dq=(0.0, 0.0), effort=(0.0, 0.0), stamp_ns=None):
     from sensor_msgs.msg import JointState
     msg = JointState(name=["joint1", "joint2"], position=list(q), velocity=list(dq), effort=list(effort))
-    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 1_000_000_000)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns or time.time_ns(), 1_000_000_000)
     return msg
 
 
@@ -114,6 +114,19 @@ def test_a_position_jump_is_a_velocity_fault_without_measured_velocities(control
     assert node._mode.value == "running"
     assert run(node, 1, q=(-1.5708 + 0.1, 0.0), dq=()) == [[0.0, 0.0]]  # 0.1 rad in a period
     assert "velocity" in node._cause and "velocity_limit" in node._cause, node._cause
+
+
+def test_the_law_differences_stamps_to_the_nanosecond(controller):
+    """Stamps 1 ms apart reach the differentiator as 1 ms apart (as one float near 1.8e9 s a
+    stamp is good to 238 ns only)."""
+    node = running(controller)
+    t0 = time.time_ns() + 5_000_000
+    for k in range(5):
+        node._on_state(state(stamp_ns=t0 + k * 1_000_000))
+        time.sleep(0.001)
+        node._tick()
+    assert node._mode.value == "running"
+    assert abs(node._ctrl._diff.spacing - 1e-3) < 1e-12, node._ctrl._diff.spacing
 
 
 def test_a_built_in_reference_over_the_trajectory_limits_is_rejected(controller):

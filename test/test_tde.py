@@ -37,14 +37,18 @@ def test_duplicates_too_close_and_out_of_order_are_held():
     np.testing.assert_allclose(d.ddq, [6.0, -4.0], rtol=1e-6)
 
 
-def test_gap_restarts_instead_of_extrapolating():
+def test_a_gap_restarts_the_acceleration_and_differences_the_velocity_across_it():
     d = Differentiator(2, min_dt=0.5 * DT, max_gap=10 * DT)
     for k in range(5):
         d.update(k * DT, parabola(k * DT))
-    d.update(1.0, parabola(1.0) + 5.0)  # 1 s later, position jumped
+    d.update(0.016, parabola(0.016))  # 12 ms later
     assert d.count == 1
     np.testing.assert_array_equal(d.ddq, 0.0)
-    np.testing.assert_array_equal(d.dq, 0.0)
+    np.testing.assert_allclose(d.dq, (parabola(0.016) - parabola(0.004)) / 0.012)  # not 0: s would step
+    d.update(0.017, parabola(0.017))
+    np.testing.assert_array_equal(d.ddq, 0.0)  # from two samples after the gap on
+    d.update(0.018, parabola(0.018))
+    np.testing.assert_allclose(d.ddq, [6.0, -4.0], rtol=1e-6)
 
 
 def test_tde_recovers_lumped_dynamics_on_ideal_plant():

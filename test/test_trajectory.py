@@ -57,3 +57,16 @@ def test_blend_in_starts_at_rest_from_the_pose_and_ends_on_the_trajectory():
     b = BlendIn(SINUS, [-0.9, 0.35], 0.5, 2.0)
     assert b.at(0.5) == ([-0.9, 0.35], [0.0, 0.0], [0.0, 0.0])
     assert b.at(2.5) == SINUS.at(2.5) and b.at(3.0) == SINUS.at(3.0)
+
+
+def test_a_csv_reference_starts_and_ends_at_rest_with_continuous_acceleration(tmp_path):
+    from cfontsm_ros.trajectory import CsvTrajectory
+    f = tmp_path / "ref.csv"
+    f.write_text("t,q1,q2\n0,0,0\n1,0.4,-0.2\n2,0.0,0.1\n")
+    traj = CsvTrajectory(f)
+    q, dq, ddq = traj.sample(np.array([0.0, 1.0, 2.0]))
+    np.testing.assert_allclose(q, [[0, 0], [0.4, -0.2], [0.0, 0.1]], atol=1e-12)  # through the points
+    for t in (0.0, 2.0):  # no step at either end: velocity and acceleration reach zero there
+        _, dq_in, ddq_in = traj.sample(t + (1e-6 if t == 0.0 else -1e-6))
+        assert np.abs(dq_in).max() < 1e-5 and np.abs(ddq_in).max() < 1e-4, (t, dq_in, ddq_in)
+    _close(traj.at(1.3), traj.sample(1.3))

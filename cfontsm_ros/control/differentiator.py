@@ -4,8 +4,9 @@ Samples may arrive unevenly, twice, late or not at all. The rules, so nothing bl
 
 - a sample no newer than ``min_dt`` after the last accepted one (a duplicate, out of order,
   or too close to difference without amplifying encoder noise) is not used;
-- after a gap longer than ``max_gap`` the history restarts from the new sample and the
-  estimates are zero until two more samples arrive;
+- after a gap longer than ``max_gap`` the history restarts from the new sample: ``dq`` is
+  the difference across the gap (the mean velocity over it: zero would step the sliding
+  variable by the whole velocity) and ``ddq`` is zero until two more samples arrive;
 - otherwise ``dq`` is the backward difference and ``ddq`` the second divided difference over
   the last three accepted samples (exact for a parabola, whatever the spacing), which is the
   acceleration at the middle sample, i.e. one period ago: the ``ddq(t - L)`` of TDE.
@@ -43,7 +44,9 @@ class Differentiator:
             if gap < self.min_dt:
                 return False
             if gap > self.max_gap:
+                across = [(a - b) / gap for a, b in zip(q, self._q)]
                 self.reset()
+                self.dq = across
         if self.count:
             spacing = t - self._t
             v = [(a - b) / spacing for a, b in zip(q, self._q)]

@@ -97,6 +97,7 @@ class ControllerNode(Node):
         self._jmap = JointMap(self.joints)
         self._latest: JointState | None = None
         self._last_stamp: float | None = None
+        self._sec0 = 0  # s, the law's time base (see _measure)
         self._received = -math.inf  # perf_counter() when the newest joint state arrived
         self._mode, self._cause = Mode.DISABLED, ""
         self._reference = None
@@ -235,7 +236,10 @@ class ControllerNode(Node):
 
     def _measure(self, now: float, steady: float):
         """The newest joint state, checked, at ROS time ``now`` and ``perf_counter()`` time
-        ``steady`` (s). Its effort is returned (and checked) only if the TDE takes it."""
+        ``steady`` (s): ``(stamp, t, q, dq, effort)``. ``t`` is the stamp from the whole second
+        of the one at the last enable, for the law's differences (as one float, a stamp near
+        1.8e9 s is only good to 238 ns: 0.02 % of a period). The effort is returned (and
+        checked) only if the TDE takes it."""
         msg = self._latest
         if msg is None:
             raise ValueError("no joint_states received")
@@ -250,14 +254,16 @@ class ControllerNode(Node):
             raise ValueError(f"no joint_states received for {silent * 1e3:.1f} ms (limit "
                              f"{self._timeout * 1e3:.0f} ms), though stamped {self._age * 1e3:.1f} ms ago")
         self._last_stamp = stamp
-        return stamp, q, dq, effort
+        return stamp, (msg.header.stamp.sec - self._sec0) + 1e-9 * msg.header.stamp.nanosec, q, dq, effort
 
     def _enable(self) -> tuple[bool, str]:
         if not self._pub_cmd.get_subscription_count():  # torque to nobody: the following error would fault
             return False, "not enabled: nothing subscribes to motor_torque_cmd yet"
         self._last_stamp = None  # a restarted publisher's stamps may start earlier
+        if self._latest is not None:
+            self._sec0 = self._latest.header.stamp.sec  # the law restarts: its time base may too
         try:
-            q = self._measure(self._now_ns() * 1e-9, time.perf_counter())[1]
+            q = self._measure(self._now_ns() * 1e-9, time.perf_counter())[2]
         except ValueError as exc:
             return False, f"not enabled: {exc}"
         values = self._values()
@@ -338,7 +344,7 @@ class ControllerNode(Node):
         if self._mode == Mode.RUNNING:
             try:
                 # applied: the torque the drives report for the sample, TDE's tau(t - L) (None: our own)
-                stamp, q, dq, applied = self._measure(now_ns * 1e-9, start)
+                stamp, t_sample, q, dq, applied = self._measure(now_ns * 1e-9, start)
                 t = start - self._t_enable
                 q_d, dq_d, ddq_d = self._reference.at(t)  # lists: no numpy in update
                 # The law's memories count periods: after a late tick, advance them over the
@@ -346,10 +352,10 @@ class ControllerNode(Node):
                 due = int(t * self.rate_hz) + 1 - self._periods  # ticks due by now, this one included
                 steps = min(max(due, 1), 5)
                 for _ in range(steps - 1):
-                    ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+                    ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 self._periods += steps if due <= 5 else due  # a longer lag is dropped
                 self._updates += steps
-                tau = ctrl.update_list(stamp, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+                tau = ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 sig = ctrl.signals
                 check_limit(self.joints, sig["e"], self._error_limits, "tracking error", "tracking_error_limit", "rad")
                 check_limit(self.joints, [a - b for a, b in zip(dq_d, sig["de"])], self._velocity_limits,
