@@ -65,12 +65,19 @@ def _tune(args) -> int:
 
 
 def _demo(args) -> int:
+    import os
+    import random
+
     from .demo import demo, stop_on_signals
 
+    # a domain of its own: one exported in this shell may be a live arm's
+    mine = os.environ.get("ROS_DOMAIN_ID")
+    os.environ["ROS_DOMAIN_ID"] = str(args.domain_id if args.domain_id is not None else
+                                      random.choice([d for d in range(1, 101) if str(d) != mine]))
     with stop_on_signals():  # Ctrl-C or SIGTERM: the nodes are stopped, then "interrupted"
-        demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
-             args.feedback, rate_hz=args.rate, record=args.record)
-    return 0
+        s = demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
+                 args.feedback, rate_hz=args.rate, record=args.record)
+    return 0 if s["ok"] else 1
 
 
 def _plot(args) -> int:
@@ -101,6 +108,8 @@ def main(argv=None) -> int:
                    help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
     d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
     d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
+    d.add_argument("--domain-id", type=int, choices=range(0, 102), metavar="0-101",
+                   help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     d.set_defaults(func=_demo)
     b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag")
     b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter)")

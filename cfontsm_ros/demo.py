@@ -89,7 +89,11 @@ def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
     hw = config_dir() / f"hardware_{protocol}.yaml"
     emulator = start_node("drive_emulator", [hw], ["can.interface:=virtual", "can.channel:=cfontsm",
                                                    f"serve_port:={port}", *emulator_extra])
-    _wait_for_port(port, emulator)
+    try:
+        _wait_for_port(port, emulator)
+    except BaseException:
+        stop_node(emulator)
+        raise
     bridge = start_node("bridge", [hw], ["can.interface:=remote", f"can.channel:=ws://127.0.0.1:{port}/",
                                          *extra])
     return [bridge, emulator]
@@ -301,8 +305,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
                f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}"]
         arm += [f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else []
         procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
-    else:
-        procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"])], ["sim_plant"]
+    else:  # the same allowance for a stalled controller as for a stalled plant
+        procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}"])], \
+            ["sim_plant"]
     extra = [f"state_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
     if controller_type:
         extra.append(f"controller_type:={controller_type}")
@@ -335,21 +340,33 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     finally:
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
         rec.close()
-    if diag.get("mode") != "running":
-        print(f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}", file=sys.stderr)
+    failures = [f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}"] if diag.get("mode") != "running" else []
     if emulate and plant_diag.get("mode") != "running":
-        print(f"bridge ended in mode {plant_diag.get('mode')}: {plant_diag.get('cause')}", file=sys.stderr)
-    res = analyse(rec.decode(), t_from=min(duration / 2, 5.0))
-    summary = {k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz", "samples")}
-    summary.update(duration_s=duration, controller_diagnostics=diag, exit_codes=codes,
-                   **{("bridge" if emulate else "sim_plant") + "_diagnostics": plant_diag})
-    print(f"RMSE per joint: {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]}; max |e| "
-          f"{[f'{1e3 * x:.3f} mrad' for x in res['max_abs_error']]} (after the first {min(duration / 2, 5.0):g} s)")
-    print(f"motor_torque_cmd {res['command_rate_hz']:.1f} Hz, joint_states {res['joint_state_rate_hz']:.1f} Hz;"
-          f" controller: {diag.get('rate_hz', '?')} Hz, period p99 {diag.get('period_p99_ms', '?')} ms,"
+        failures.append(f"bridge ended in mode {plant_diag.get('mode')}: {plant_diag.get('cause')}")
+    failures += [f"{name} exited with {code}" for name, code in codes.items() if code != 0]
+    for line in failures:
+        print(f"FAILED: {line}", file=sys.stderr)
+    summary = dict(ok=not failures, failures=failures, duration_s=duration, controller_diagnostics=diag,
+                   exit_codes=codes, **{("bridge" if emulate else "sim_plant") + "_diagnostics": plant_diag})
+    t_from = min(duration / 2, 5.0)
+    try:
+        res = analyse(rec.decode(), t_from)
+    except RuntimeError as exc:
+        if not failures:
+            raise
+        print(f"FAILED: nothing to measure: {exc}", file=sys.stderr)
+        res = None
+    if res is not None:
+        summary.update({k: res[k] for k in ("rmse", "max_abs_error", "command_rate_hz", "joint_state_rate_hz",
+                                            "samples")})
+        window = f"after the first {t_from:g} s" + (f"; {res['samples']} samples, up to the failure" if failures else "")
+        print(f"RMSE per joint: {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]}; max |e| "
+              f"{[f'{1e3 * x:.3f} mrad' for x in res['max_abs_error']]} ({window})")
+        print(f"motor_torque_cmd {res['command_rate_hz']:.1f} Hz, joint_states {res['joint_state_rate_hz']:.1f} Hz")
+    print(f"controller: {diag.get('rate_hz', '?')} Hz, period p99 {diag.get('period_p99_ms', '?')} ms,"
           f" compute p99 {diag.get('compute_p99_us', '?')} µs, overruns (ticks over a period) {diag.get('overruns', '?')},"
           f" mode {diag.get('mode', '?')}; exit codes {codes}")
-    if plot_dir:
+    if plot_dir and res is not None:
         title = f"controller + bridge + {emulate} drive emulator" if emulate else "controller + sim_plant"
         summary["plots"] = [str(p) for p in plot_analysis(res, plot_dir, f"demo: {title} over ROS 2")]
         print(f"plots: {', '.join(summary['plots'])}")

@@ -1,10 +1,10 @@
 """controller + CAN bridge for the real arm: `ros2 launch cfontsm_ros hardware.launch.py`.
 
 Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml; see
-config/hardware_cia402.yaml), controller_type. Both nodes start disabled: enable the bridge
-(`ros2 service call /bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its
-diagnostics, then enable the controller (`/controller/enable`). See the README's hardware
-checklist.
+config/hardware_cia402.yaml), controller_type (default cfontsm; it overrides
+config/controller.yaml's). Both nodes start disabled: enable the bridge (`ros2 service call
+/bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its diagnostics, then enable the
+controller (`/controller/enable`). See the README's hardware checklist.
 """
 
 import os

@@ -1,6 +1,7 @@
 """controller + sim_plant with the shipped parameter files: `ros2 launch cfontsm_ros sim.launch.py`.
 
-Arguments: controller_type (default from config/controller.yaml), autostart (default false).
+Arguments: controller_type (default cfontsm) and autostart (default false); they override
+config/controller.yaml's, so set them here, not in that file.
 """
 
 import os

@@ -5,6 +5,7 @@ Each test starts the nodes it needs with ``python -m cfontsm_ros.nodes.<name> --
 Bounds are generous: the machine has 2 cores and is shared.
 """
 
+import json
 import math
 import os
 import signal
@@ -345,6 +346,8 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
             assert applied_after(bad) == [0.0, 0.0], bad
         assert applied_after(good, age=0.5) == [0.0, 0.0]  # 500 ms old: stale
         assert "old" in diag(rec, "sim_plant: plant")["command"]
+        assert applied_after(good, age=-30.0) == [0.0, 0.0]  # 30 s ahead: never stale, refused
+        assert "in the future" in diag(rec, "sim_plant: plant")["command"]
     finally:
         rec.node.destroy_publisher(pub)
 
@@ -468,3 +471,17 @@ def test_cpu_dma_latency_writes_an_s32_and_keeps_the_file_open_and_refused_is_a_
     assert len(node.said) == 1 and not (tmp_path / "never").exists()
     assert common.hold_cpu_dma_latency(node, 0, str(tmp_path / "missing" / "file")) is None
     assert "cpu_dma_latency 0:" in node.said[1] and "refused it (No such file or directory)" in node.said[1]
+
+
+def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
+    from cfontsm_ros.cli import main
+    f = tmp_path / "strict.yaml"
+    f.write_text("controller:\n  ros__parameters:\n    tracking_error_limit: 0.00001\n")  # 10 µrad: faults
+    domain = os.environ["ROS_DOMAIN_ID"]
+    monkeypatch.setenv("ROS_DOMAIN_ID", domain)  # restored afterwards: the demo sets its own
+    out = tmp_path / "s.json"
+    assert main(["demo", "--duration", "2", "--params", str(f), "--out", "", "--json", str(out),
+                 "--domain-id", domain]) == 1
+    s = json.loads(out.read_text())
+    assert not s["ok"] and "controller ended in mode fault: tracking error" in s["failures"][0], s["failures"]
+    assert "FAILED: controller ended in mode fault" in capsys.readouterr().err

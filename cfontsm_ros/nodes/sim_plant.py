@@ -112,6 +112,8 @@ class SimPlantNode(Node):
             age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
             if age > self.timeout:
                 raise ValueError(f"command {age * 1e3:.1f} ms old (limit {self.timeout * 1e3:.0f} ms)")
+            if age < -self.timeout:  # a clock or stamping fault: it would be held for ever
+                raise ValueError(f"command stamped {-age * 1e3:.1f} ms in the future (limit {self.timeout * 1e3:.0f} ms)")
             tau = np.asarray(msg.effort, float)[self._jmap.index(msg.name)]
             if not np.isfinite(tau).all():
                 raise ValueError(f"non-finite command {tau.tolist()}")
