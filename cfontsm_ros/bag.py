@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from rosbags.rosbag2 import Reader
 
 from .record import TYPESTORE
@@ -28,8 +29,32 @@ def read_bag(path) -> dict:
 
 
 def plot_bag(path, out_dir="plots") -> list:
+    """The demo's tracking, error and torque plots of a bag with ``/controller/reference`` (a
+    controller's or the demo's); of any other (a plant's), joint positions and commanded torques."""
     from .demo import analyse, plot_analysis
-    res = analyse(read_bag(path), t_from=0.0)
-    print(f"{Path(path).name}: RMSE per joint {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]} over "
-          f"{res['samples']} reference samples (the whole record: the demo's own figure leaves out its start)")
-    return plot_analysis(res, out_dir, f"run record {Path(path).name}")
+    data, name = read_bag(path), Path(path).name
+    if data["reference"]:
+        res = analyse(data, t_from=0.0)
+        print(f"{name}: RMSE per joint {[f'{1e3 * x:.3f} mrad' for x in res['rmse']]} over {res['samples']} "
+              f"reference samples (the whole record: the demo's own figure leaves out its start)")
+        return plot_analysis(res, out_dir, f"run record {name}")
+    return plot_without_reference(data, name, out_dir)
+
+
+def plot_without_reference(data: dict, name: str, out_dir) -> list:
+    """``positions.png`` (joint_states, rad) and ``torques.png`` (motor_torque_cmd at the joint
+    state stamps, N m; empty without commands) of :func:`read_bag`'s ``data``."""
+    from .plots import plot_runs
+    from .sim import Run
+    js, cmd = sorted(data["joint_states"]), sorted(data["motor_torque_cmd"])
+    if len(js) < 2:
+        raise RuntimeError(f"{name}: nothing to plot: {len(js)} joint states and no /controller/reference")
+    t, q = np.array([m[0] for m in js]), np.array([m[2] for m in js])
+    tau = np.full_like(q, np.nan)
+    if cmd:
+        t_c, tau_c = np.array([c[0] for c in cmd]), np.array([c[2] for c in cmd])
+        tau = np.column_stack([np.interp(t, t_c, tau_c[:, j]) for j in range(q.shape[1])])
+    print(f"{name}: no /controller/reference (not a controller's or the demo's bag): joint positions and "
+          f"commanded torques ({len(cmd)} commands), no tracking error")
+    run = Run(t - t[0], q, np.full_like(q, np.nan), tau, np.zeros_like(q), np.zeros(q.shape, bool), False)
+    return plot_runs(Path(out_dir), f"run record {name}", {"recorded": run}, reference=False)

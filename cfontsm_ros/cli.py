@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shlex
 import sys
 from pathlib import Path
 
 import yaml
 
+from .config import load_parameters
 from .control import CONTROLLERS, ControlError
 from .scenario import Scenario
 
@@ -30,10 +32,52 @@ def _kinds(text):
     return kinds
 
 
+def _yaml(path, load):
+    """``load(path)``, a YAML syntax error in the file as one line naming it and where."""
+    try:
+        return load(path)
+    except yaml.YAMLError as exc:
+        mark, context = getattr(exc, "problem_mark", None), getattr(exc, "context", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+        what = getattr(exc, "problem", None) or " ".join(str(exc).split())
+        raise ValueError(f"{path}: {where}{what}{f' ({context})' if context else ''}") from None
+
+
+def _inputs(args) -> list[Scenario]:
+    """The scenarios, with each ``--gains`` file read once to find its errors before any run."""
+    for f in args.gains:
+        _yaml(f, lambda path: load_parameters(path, "controller"))
+    return [_yaml(s, Scenario.load) for s in args.scenario]
+
+
+def _writable(option: str, path, directory: bool = False) -> None:
+    """Fail before the computing, not after, if ``path`` cannot be written: a file needs a
+    writable directory to go in; a directory (made with its parents when written) a writable
+    nearest existing ancestor."""
+    if path is None:
+        return
+    d = Path(path).absolute()
+    if directory:
+        while not d.exists():
+            d = d.parent
+    elif d.is_dir():
+        raise ValueError(f"{option} {path}: is a directory")
+    else:
+        d = d.parent
+        if not d.exists():
+            raise ValueError(f"{option} {path}: no directory {d}")
+    if not d.is_dir():
+        raise ValueError(f"{option} {path}: {d} is not a directory")
+    if not os.access(d, os.W_OK | os.X_OK):
+        raise ValueError(f"{option} {path}: {d} is not writable")
+
+
 def _compare(args) -> int:
     from .compare import compare
 
-    scenarios = [Scenario.load(s) for s in args.scenario]
+    scenarios = _inputs(args)
+    _writable("--out", args.out, directory=True)
+    _writable("--json", args.json)
     result = compare(scenarios, _kinds(args.controllers), args.gains, args.out)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
@@ -44,7 +88,8 @@ def _tune(args) -> int:
     from .tune import tune
 
     _kinds(args.controller)
-    scenarios = [Scenario.load(s) for s in args.scenario]
+    scenarios = _inputs(args)
+    _writable("--out", args.out)
     r = tune(args.controller, scenarios, args.budget, args.seed, args.gains)
     m = r["metrics"]
     command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
@@ -65,7 +110,6 @@ def _tune(args) -> int:
 
 
 def _demo(args) -> int:
-    import os
     import random
 
     from .demo import demo, stop_on_signals
@@ -74,6 +118,8 @@ def _demo(args) -> int:
     mine = os.environ.get("ROS_DOMAIN_ID")
     os.environ["ROS_DOMAIN_ID"] = str(args.domain_id if args.domain_id is not None else
                                       random.choice([d for d in range(1, 101) if str(d) != mine]))
+    _writable("--out", args.out, directory=True)
+    _writable("--json", args.json)
     with stop_on_signals():  # Ctrl-C or SIGTERM: the nodes are stopped, then "interrupted"
         s = demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
                  args.feedback, rate_hz=args.rate, record=args.record)
@@ -108,10 +154,11 @@ def main(argv=None) -> int:
                    help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
     d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
     d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
-    d.add_argument("--domain-id", type=int, choices=range(0, 102), metavar="0-101",
+    d.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",
                    help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     d.set_defaults(func=_demo)
-    b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag")
+    b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag (without a"
+                                    " /controller/reference, as in a plant's: positions and torques)")
     b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter)")
     b.add_argument("--out", default="plots", help="directory for the plots (default plots)")
     b.set_defaults(func=_plot)
@@ -120,7 +167,8 @@ def main(argv=None) -> int:
                    help="scenario YAML, or the name of a shipped one (repeat for more)")
     c.add_argument("--controllers", help=f"comma-separated subset of {','.join(CONTROLLERS)}")
     c.add_argument("--gains", action="append", default=[],
-                   help="parameter file with gains over the shipped ones (repeatable)")
+                   help="parameter file with gains (repeatable); the order: the shipped gains, a scenario's"
+                        " controllers: overrides, these files (the last wins), as cfontsm tune's searched gains")
     c.add_argument("--out", help="directory for CSV time series and PNG plots")
     c.add_argument("--json", help="write the metrics to this JSON file")
     c.set_defaults(func=_compare)
@@ -131,7 +179,9 @@ def main(argv=None) -> int:
     t.add_argument("--budget", type=int, default=120,
                    help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
-    t.add_argument("--gains", action="append", default=[], help="start from these gains")
+    t.add_argument("--gains", action="append", default=[],
+                   help="start from these gains (over the shipped ones; the gains run replace a scenario's"
+                        " controllers: overrides)")
     t.add_argument("--out", required=True, help="gains YAML to write")
     t.set_defaults(func=_tune)
     argv = sys.argv[1:] if argv is None else list(argv)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import controller_gains
+from .config import controller_gains, load_parameters
 from .control import CONTROLLERS, make_controller
 from .metrics import metrics
 from .scenario import Scenario
@@ -17,10 +17,13 @@ from .sim import Run, simulate
 
 
 def controller_for(scenario: Scenario, kind: str, gain_files=(), gains=None):
-    """The controller ``kind`` with shipped gains, then ``gain_files``, the scenario's
-    overrides and ``gains`` on top; its torque limit is always the plant's."""
-    g = controller_gains(kind, gain_files)
+    """The controller ``kind`` with shipped gains, then the scenario's overrides, ``gain_files``
+    (the user's files win over the scenario, as the gains ``cfontsm tune`` searched did) and
+    ``gains`` on top; its torque limit is always the plant's."""
+    g = controller_gains(kind)
     g.update((scenario.controllers or {}).get(kind) or {})
+    for f in gain_files:
+        g.update(load_parameters(f, "controller").get(kind, {}))
     g.update(gains or {})
     g["torque_limit"] = scenario.torque_limit
     return make_controller(kind, g, 2, scenario.dt)
@@ -44,6 +47,11 @@ def write_csv(path: Path, run: Run) -> None:
 
 def compare(scenarios: list[Scenario], kinds: list[str] | None, gain_files=(), out_dir=None) -> dict:
     """Run the matrix; print a table per scenario; write CSV and plots under ``out_dir``."""
+    named = {}
+    for sc in scenarios:  # results, CSV and plots are by name: one would replace the other
+        if sc.name in named:
+            raise ValueError(f"two scenarios named {sc.name!r}: {named[sc.name].path} and {sc.path}")
+        named[sc.name] = sc
     result = {"scenarios": {}}
     todo = [(sc, k) for sc in scenarios for k in (kinds or list(sc.controllers or CONTROLLERS))]
     runs = {}

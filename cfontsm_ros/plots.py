@@ -11,19 +11,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def plot_runs(out_dir: Path, title: str, runs: dict) -> list[Path]:
-    """``tracking.png``, ``errors.png`` and ``torques.png`` for {controller: Run}."""
+def plot_runs(out_dir: Path, title: str, runs: dict, reference: bool = True) -> list[Path]:
+    """``tracking.png``, ``errors.png`` and ``torques.png`` for {controller: Run}; without
+    ``reference`` (runs with no ``q_d``), ``positions.png`` and ``torques.png``."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
-    for what, ylabel in (("tracking", "q (rad)"), ("errors", "e = q_d - q (mrad)"),
-                         ("torques", "tau_m (N m)")):
+    figures = (("tracking", "q (rad)"), ("errors", "e = q_d - q (mrad)")) if reference else (("positions", "q (rad)"),)
+    for what, ylabel in (*figures, ("torques", "tau_m (N m)")):
         fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
         for j, ax in enumerate(axes):
             if what == "tracking":
                 first = next(iter(runs.values()))
                 ax.plot(first.t, first.q_d[:, j], "k--", lw=1.5, label="reference")
             for kind, run in runs.items():
-                y = {"tracking": run.q[:, j], "errors": 1e3 * run.error()[:, j],
+                y = {"tracking": run.q[:, j], "positions": run.q[:, j], "errors": 1e3 * run.error()[:, j],
                      "torques": run.tau[:, j]}[what]
                 ax.plot(run.t, y, lw=0.8, label=kind)
             ax.set_ylabel(f"joint {j + 1}: {ylabel}")

@@ -8,7 +8,8 @@ budget, then Nelder–Mead from the best point for the rest. Command and seed fi
 objective is ``mean RMSE (rad) + 1e-5 mean chattering (N m) + 0.1 saturated fraction`` and
 10 more for a diverged run; given several scenarios, the worst of them (so gains that are good
 on one and fragile on another lose). Non-searched gains (``tde_cutoff_hz``, ``torque_limit``)
-stay.
+stay. The gains run replace a scenario's ``controllers:`` overrides, as the written file does
+in ``cfontsm compare --gains``.
 """
 
 from __future__ import annotations

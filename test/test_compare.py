@@ -123,3 +123,51 @@ def test_tune_writes_gains_usable_by_compare(tmp_path):
     run, m = run_one(Scenario.load(sc), "tdc_pd", gain_files=[out])
     assert not m["diverged"] and set(gains) >= {"mbar", "kp", "kd"}
     assert p.stderr.count("tdc_pd run ") == 6  # the budget is the number of runs
+
+
+def short_scenario(path, **doc):
+    """The nominal scenario cut to 1 s (metrics over the last 0.5 s), with ``doc`` on top."""
+    base = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
+    base.update(name="short", duration=1.0, metrics_window=[0.5, 1.0], **doc)
+    path.write_text(yaml.safe_dump(base))
+    return path
+
+
+def test_compare_gains_file_wins_over_the_scenario_overrides(tmp_path):
+    """As in tune, whose gains replace a scenario's: ``compare --gains tuned.yaml`` reproduces it."""
+    from cfontsm_ros.cli import main
+    sc = short_scenario(tmp_path / "short.yaml", controllers={"pid": {"kp": [100.0, 100.0]}})
+    gains = tmp_path / "g.yaml"
+    gains.write_text(yaml.safe_dump({"controller": {"ros__parameters": {"pid": {"kp": [300.0, 300.0]}}}}))
+    js = tmp_path / "r.json"
+    assert main(["compare", "--scenario", str(sc), "--gains", str(gains), "--json", str(js)]) == 0
+    rmse = json.loads(js.read_text())["scenarios"]["short"]["controllers"]["pid"]["rmse"]
+    assert rmse == pytest.approx(run_one(Scenario.load(sc), "pid", gains={"kp": [300.0, 300.0]})[1]["rmse"])
+    assert rmse != pytest.approx(run_one(Scenario.load(sc), "pid")[1]["rmse"])  # the override's kp: another run
+
+
+def test_compare_rejects_two_scenarios_of_one_name(tmp_path, capsys):
+    from cfontsm_ros.cli import main
+    a, b = short_scenario(tmp_path / "a.yaml"), short_scenario(tmp_path / "b.yaml", description="B")
+    assert main(["compare", "--scenario", str(a), "--scenario", str(b), "--controllers", "pid"]) == 2
+    assert capsys.readouterr().err == f"cfontsm compare: error: two scenarios named 'short': {a} and {b}\n"
+
+
+YAML_ERROR = "expected the node content, but found '<stream end>' (while parsing a flow node)"
+
+
+@pytest.mark.parametrize("args,error", [
+    (["compare", "--scenario", "{bad}"], "{bad}: line 3, column 1: " + YAML_ERROR),
+    (["compare", "--scenario", "{sc}", "--gains", "{bad}"], "{bad}: line 3, column 1: " + YAML_ERROR),
+    (["compare", "--scenario", "{sc}", "--json", "{tmp}/no/r.json"], "--json {tmp}/no/r.json: no directory {tmp}/no"),
+    (["compare", "--scenario", "{sc}", "--out", "{sc}/plots"], "--out {sc}/plots: {sc} is not a directory"),
+    (["tune", "--controller", "pid", "--scenario", "{sc}", "--budget", "4", "--out", "{tmp}/no/g.yaml"],
+     "--out {tmp}/no/g.yaml: no directory {tmp}/no"),
+])
+def test_bad_yaml_or_output_path_is_one_error_line_before_any_run(tmp_path, capsys, args, error):
+    from cfontsm_ros.cli import main
+    names = {"sc": short_scenario(tmp_path / "short.yaml"), "bad": tmp_path / "bad.yaml", "tmp": tmp_path}
+    names["bad"].write_text("name: x\nduration: [\n")
+    command = [a.format(**names) for a in args]
+    assert main(command) == 2
+    assert capsys.readouterr().err == f"cfontsm {command[0]}: error: {error.format(**names)}\n"  # and no run

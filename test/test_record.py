@@ -13,12 +13,13 @@ from rosbags.rosbag2 import Reader
 from cfontsm_ros.record import BagWriter
 
 
-def cdr_joint_state(i: int) -> bytes:
+def cdr_joint_state(i: int, n: int = 1) -> bytes:
+    """A JointState of ``n`` joints stamped ``i`` s, position (rad) and effort (N m) ``i``."""
     from cfontsm_ros.record import TYPESTORE
     JS = TYPESTORE.types["sensor_msgs/msg/JointState"]
     Header, Time = TYPESTORE.types["std_msgs/msg/Header"], TYPESTORE.types["builtin_interfaces/msg/Time"]
-    m = JS(header=Header(stamp=Time(sec=i, nanosec=0), frame_id=""), name=["joint1"],
-           position=np.array([float(i)]), velocity=np.array([0.0]), effort=np.array([0.0]))
+    m = JS(header=Header(stamp=Time(sec=i, nanosec=0), frame_id=""), name=[f"joint{j + 1}" for j in range(n)],
+           position=np.full(n, float(i)), velocity=np.zeros(n), effort=np.full(n, float(i)))
     return TYPESTORE.serialize_cdr(m, "sensor_msgs/msg/JointState")
 
 
@@ -41,6 +42,20 @@ def test_bag_never_overwrites(tmp_path):
     (tmp_path / "run").mkdir()
     with pytest.raises(FileExistsError):
         BagWriter(tmp_path / "run", {"/joint_states": "sensor_msgs/msg/JointState"})
+
+
+def test_plot_of_a_bag_without_reference_draws_positions_and_torques(tmp_path, capsys):
+    """A plant's bag (its ``record`` parameter) has no /controller/reference: ``cfontsm plot``
+    draws what it has and says so."""
+    from cfontsm_ros.cli import main
+    bag = BagWriter(tmp_path / "plant_bag", {t: "sensor_msgs/msg/JointState" for t in ("/joint_states", "/motor_torque_cmd")})
+    for i in range(20):
+        for t in ("/joint_states", "/motor_torque_cmd"):
+            bag.write(t, i * 1_000_000, cdr_joint_state(i, 2))
+    bag.close()
+    assert main(["plot", str(tmp_path / "plant_bag"), "--out", str(tmp_path / "plots")]) == 0
+    assert "no /controller/reference" in capsys.readouterr().out
+    assert {f.name for f in (tmp_path / "plots").iterdir()} == {"positions.png", "torques.png"}
 
 
 ros = pytest.mark.skipif(os.environ.get("CFONTSM_REQUIRE_ROS") != "1" and not __import__("importlib").util.find_spec("rclpy"),
@@ -127,3 +142,34 @@ def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
     gone = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-p", f"path:={tmp_path / 'b2'}",
                            "-p", "parent_pid:=999999999"], env=ros_env(), capture_output=True, text=True, timeout=60)
     assert gone.returncode == 1 and "parent_pid" in gone.stderr, gone.stderr
+
+
+@ros
+def test_node_record_parameter_under_a_namespace_and_a_new_name(tmp_path):
+    """Under ``-r __ns:=/arm`` (and the controller renamed) each node records its topics as it
+    names them: relative ones in /arm, ``~/reference`` under its new name, ``/diagnostics``."""
+    import subprocess
+
+    from cfontsm_ros.demo import ros_env, stop_node
+    bags = {"sim_plant": tmp_path / "plant_bag", "controller": tmp_path / "ctrl_bag"}
+    procs = [subprocess.Popen([sys.executable, "-m", f"cfontsm_ros.nodes.{node}", "--ros-args", "-r", "__ns:=/arm",
+                               *(["-r", "__node:=ctrl"] if node == "controller" else []), "-p", f"record:={bag}"],
+                              env=ros_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+             for node, bag in bags.items()]
+    try:
+        deadline = time.monotonic() + 30
+        while not all((b / "metadata.yaml").exists() for b in bags.values()):   # a second recorded
+            assert time.monotonic() < deadline and all(p.poll() is None for p in procs)
+            time.sleep(0.2)
+    finally:
+        codes = [stop_node(p) for p in procs]
+    assert codes == [0, 0], [p.stdout.read() for p in procs]
+    counts = {}
+    for node, bag in bags.items():
+        with Reader(bag) as r:
+            counts[node] = {c.topic: c.msgcount for c in r.connections}
+    assert set(counts["sim_plant"]) == {"/arm/joint_states", "/arm/motor_torque_cmd", "/diagnostics"}
+    assert set(counts["controller"]) == {"/arm/joint_states", "/arm/motor_torque_cmd", "/arm/ctrl/reference",
+                                         "/arm/ctrl/state", "/diagnostics"}
+    for c in counts.values():
+        assert min(c["/arm/joint_states"], c["/arm/motor_torque_cmd"], c["/diagnostics"]) > 0, counts

@@ -1,6 +1,7 @@
 """``recorder`` node: the package's topics into a crash-safe rosbag2 bag (MCAP), see
 :mod:`cfontsm_ros.record`. Parameters: ``path`` (the bag directory, must not exist),
-``topics`` (names from :data:`TYPES`), ``split_s``, ``parent_pid``. Subscriptions are raw (no deserialising)
+``topics`` (names from :data:`TYPES`, recorded as ``/<name>`` after the node's remap rules),
+``split_s``, ``parent_pid``. Subscriptions are raw (no deserialising)
 and reliable with deep queues, so a message that reaches this process is kept. SIGINT closes
 the last file; after a SIGKILL the bag holds all but the last ``split_s``.
 """
@@ -30,10 +31,23 @@ DEFAULT_TOPICS = ["joint_states", "motor_torque_cmd", "controller/reference", "c
 QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 
 
+def own_topic(node, topic: str) -> str:
+    """The full name of ``node``'s publisher or subscription that is ``topic`` (a :data:`TYPES`
+    name) relative to its namespace, absolute, or (``controller/reference``) its private
+    ``~/reference``: as the node resolves it, with its namespace, name and remap rules."""
+    own = {e.topic_name for e in (*node.publishers, *node.subscriptions)}
+    forms = [topic, "/" + topic] + (["~/" + topic.split("/", 1)[1]] if "/" in topic else [])
+    for name in map(node.resolve_topic_name, forms):
+        if name in own:
+            return name
+    raise ValueError(f"parameter 'record': the node has no topic {topic!r} (it has {sorted(own)})")
+
+
 def start_recording(node, topics) -> None:
     """The ``record`` parameter of a node: when set, a ``recorder`` child process writes
-    ``topics`` into that bag. It is told to stop (SIGINT) when the node stops or dies, even
-    by SIGKILL (the recorder's ``parent_pid``), so its bag is then complete."""
+    ``topics`` (:data:`TYPES` names) into that bag, under the names the node has for them
+    (:func:`own_topic`, passed as remap rules). It is told to stop (SIGINT) when the node stops
+    or dies, even by SIGKILL (the recorder's ``parent_pid``), so its bag is then complete."""
     import subprocess
     import sys
 
@@ -44,12 +58,13 @@ def start_recording(node, topics) -> None:
     if not path:
         return
 
-    names = ["/" + t.lstrip("/") for t in topics]
+    topics = [t.lstrip("/") for t in topics]
+    names = [own_topic(node, t) for t in topics]
+    remaps = [a for t, n in zip(topics, names) if n != "/" + t for a in ("-r", f"/{t}:={n}")]
     before = [node.count_subscribers(t) for t in names]
     node.recording = subprocess.Popen(
         [sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-r", f"__node:={node.get_name()}_recorder",
-         "-p", f"path:={path}", "-p", f"topics:=[{','.join(t.lstrip('/') for t in topics)}]",
-         "-p", f"parent_pid:={os.getpid()}"])
+         *remaps, "-p", f"path:={path}", "-p", f"topics:=[{','.join(topics)}]", "-p", f"parent_pid:={os.getpid()}"])
     # start-up waits until the recorder listens, so it misses none of this node's messages
     end = time.monotonic() + 20.0
     while any(node.count_subscribers(t) <= b for t, b in zip(names, before)):
@@ -95,11 +110,12 @@ class RecorderNode(Node):
         unknown = [t for t in topics if t.lstrip("/") not in TYPES]
         if unknown:
             raise ValueError(f"parameter 'topics': unknown {unknown}; known: {sorted(TYPES)}")
-        types = {"/" + t.lstrip("/"): TYPES[t.lstrip("/")] for t in topics}  # as ros2 bag names them
-        self.bag = BagWriter(path, {t: type_name(c) for t, c in types.items()}, split_s)
-        for t, c in types.items():
-            self.create_subscription(c, t, self._writer(t), QOS, raw=True)
-        self.get_logger().info(f"recording {topics} into {path}")
+        # each under the name its subscription gets (remapped), as ros2 bag names them
+        names = {t.lstrip("/"): self.resolve_topic_name("/" + t.lstrip("/")) for t in topics}
+        self.bag = BagWriter(path, {n: type_name(TYPES[t]) for t, n in names.items()}, split_s)
+        for t, n in names.items():
+            self.create_subscription(TYPES[t], "/" + t, self._writer(n), QOS, raw=True)
+        self.get_logger().info(f"recording {list(names.values())} into {path}")
 
     def _writer(self, name: str):
         def write(raw: bytes) -> None:
