@@ -318,8 +318,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         procs.append(start_node("recorder", extra=[f"path:={Path(record).resolve()}",
                                                    f"topics:=[{','.join(topics)}]"]))
         names.append("recorder")
-    rec = Recorder()
+    rec = None
     try:
+        rec = Recorder()
         if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
             _check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
@@ -339,7 +340,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         plant_diag = dict(rec.diagnostics.get(PLANT_STATUS["can" if emulate else "sim"], {}))
     finally:
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
-        rec.close()
+        if rec is not None:
+            rec.close()
     failures = [f"controller ended in mode {diag.get('mode')}: {diag.get('cause')}"] if diag.get("mode") != "running" else []
     if emulate and plant_diag.get("mode") != "running":
         failures.append(f"bridge ended in mode {plant_diag.get('mode')}: {plant_diag.get('cause')}")

@@ -5,7 +5,6 @@ Each test starts the nodes it needs with ``python -m cfontsm_ros.nodes.<name> --
 Bounds are generous: the machine has 2 cores and is shared.
 """
 
-import json
 import math
 import os
 import signal
@@ -472,16 +471,3 @@ def test_cpu_dma_latency_writes_an_s32_and_keeps_the_file_open_and_refused_is_a_
     assert common.hold_cpu_dma_latency(node, 0, str(tmp_path / "missing" / "file")) is None
     assert "cpu_dma_latency 0:" in node.said[1] and "refused it (No such file or directory)" in node.said[1]
 
-
-def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
-    from cfontsm_ros.cli import main
-    f = tmp_path / "strict.yaml"
-    f.write_text("controller:\n  ros__parameters:\n    tracking_error_limit: 0.00001\n")  # 10 µrad: faults
-    domain = os.environ["ROS_DOMAIN_ID"]
-    monkeypatch.setenv("ROS_DOMAIN_ID", domain)  # restored afterwards: the demo sets its own
-    out = tmp_path / "s.json"
-    assert main(["demo", "--duration", "2", "--params", str(f), "--out", "", "--json", str(out),
-                 "--domain-id", domain]) == 1
-    s = json.loads(out.read_text())
-    assert not s["ok"] and "controller ended in mode fault: tracking error" in s["failures"][0], s["failures"]
-    assert "FAILED: controller ended in mode fault" in capsys.readouterr().err

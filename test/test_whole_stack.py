@@ -1,6 +1,7 @@
 """The whole stack: controller + emulated_arm (bridge + drive_emulator on a virtual CAN bus)
 as separate processes, run by ``cfontsm demo --emulate``, tracking the reference."""
 
+import json
 import os
 
 import pytest
@@ -27,3 +28,40 @@ def test_whole_stack_tracks_the_reference(protocol):
     assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
     assert max(s["rmse"]) < 0.05, s["rmse"]             # rad; the reference swings +-0.5 rad
     assert s["command_rate_hz"] > 500
+
+
+def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
+    """``cfontsm demo`` (no test node alive here: the demo makes its own rclpy context)."""
+    from cfontsm_ros.cli import main
+    f = tmp_path / "strict.yaml"
+    f.write_text("controller:\n  ros__parameters:\n    tracking_error_limit: 0.00001\n")  # 10 µrad: faults
+    domain = os.environ["ROS_DOMAIN_ID"]
+    monkeypatch.setenv("ROS_DOMAIN_ID", domain)  # restored afterwards: the demo sets its own
+    out = tmp_path / "s.json"
+    assert main(["demo", "--duration", "2", "--params", str(f), "--out", "", "--json", str(out),
+                 "--domain-id", domain]) == 1
+    s = json.loads(out.read_text())
+    assert not s["ok"] and "controller ended in mode fault: tracking error" in s["failures"][0], s["failures"]
+    assert "FAILED: controller ended in mode fault" in capsys.readouterr().err
+
+
+def test_demo_stops_its_nodes_when_it_cannot_start_listening(monkeypatch):
+    """A demo whose own test node cannot start (here: rclpy already initialised in this
+    process) raises, and leaves none of the nodes it started running."""
+    import rclpy
+
+    import cfontsm_ros.demo as d
+    started = []
+
+    def start(*args, **kw):
+        started.append(real(*args, **kw))
+        return started[-1]
+    real = d.start_node
+    monkeypatch.setattr(d, "start_node", start)
+    rclpy.init()
+    try:
+        with pytest.raises(RuntimeError, match="must only be called once"):
+            d.demo(duration=1.0, plot_dir=None)
+    finally:
+        rclpy.try_shutdown()
+    assert len(started) == 2 and all(p.poll() is not None for p in started)
