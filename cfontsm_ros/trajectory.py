@@ -14,6 +14,8 @@ from bisect import bisect_right
 from pathlib import Path
 
 import numpy as np
+# at import, not in the controller's trajectory callback: loading it there took 190 ms, a stale-state fault
+from scipy.interpolate import make_interp_spline
 
 
 class Trajectory:
@@ -112,8 +114,6 @@ class Spline(Trajectory):
     acceleration is continuous, also where it joins the motion before it. Holds the end."""
 
     def __init__(self, times, positions, v0, a0):
-        from scipy.interpolate import make_interp_spline
-
         t = np.asarray(times, float)
         p = np.asarray(positions, float)
         if t.ndim != 1 or len(t) < 2 or p.shape[0] != len(t) or np.any(np.diff(t) <= 0):

@@ -254,7 +254,7 @@ def test_joint_trajectory_is_followed(rec, nodes):
     from builtin_interfaces.msg import Duration
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-    start_loop(rec, nodes)
+    _, ctrl = start_loop(rec, nodes)
     pub = rec.node.create_publisher(JointTrajectory, "controller/joint_trajectory", 10)
     try:
         rec.spin_for(1.0)
@@ -266,7 +266,10 @@ def test_joint_trajectory_is_followed(rec, nodes):
             rec.spin_for(0.1)
         rec.spin_for(2.0)
         ref = rec.decode()["reference"][-1][2]
-        np.testing.assert_allclose(ref, goal, atol=1e-9)
+        if not np.allclose(ref, goal, atol=1e-9):  # failed once in CI: say what the controller said
+            stop_node(ctrl)
+            pytest.fail(f"reference {ref}, not {goal}; diagnostics {rec.diagnostics.get('controller: loop')}; "
+                        f"controller log: {ctrl.stdout.read()[-3000:]}")
         clear(rec)
         rec.spin_for(1.0)
         q = np.array(rec.decode()["joint_states"][-1][2])
