@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 import pytest
+import yaml
 from rosbags.rosbag2 import Reader
 
 from cfontsm_ros.record import BagWriter
@@ -156,9 +157,17 @@ def test_node_record_parameter_under_a_namespace_and_a_new_name(tmp_path):
                                *(["-r", "__node:=ctrl"] if node == "controller" else []), "-p", f"record:={bag}"],
                               env=ros_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
              for node, bag in bags.items()]
-    try:
+    def heard(bag):  # by the metadata rewritten after each one-second file
+        try:
+            info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        except (OSError, TypeError, KeyError, yaml.YAMLError):  # not yet written
+            return False
+        counts = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
+        return min(counts.get(t, 0) for t in ("/arm/joint_states", "/arm/motor_torque_cmd", "/diagnostics")) > 0
+
+    try:  # until each has heard the other's topic too (discovery here took up to 3 s)
         deadline = time.monotonic() + 30
-        while not all((b / "metadata.yaml").exists() for b in bags.values()):   # a second recorded
+        while not all(heard(b) for b in bags.values()):
             assert time.monotonic() < deadline and all(p.poll() is None for p in procs)
             time.sleep(0.2)
     finally:
