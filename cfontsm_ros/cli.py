@@ -120,6 +120,9 @@ def _demo(args) -> int:
                                       random.choice([d for d in range(1, 101) if str(d) != mine]))
     _writable("--out", args.out, directory=True)
     _writable("--json", args.json)
+    if args.record and Path(args.record).exists():
+        raise ValueError(f"--record {args.record}: exists (a bag goes into a new directory)")
+    _writable("--record", args.record, directory=True)
     with stop_on_signals():  # Ctrl-C or SIGTERM: the nodes are stopped, then "interrupted"
         s = demo(args.duration, args.json, args.out, args.params, args.controller, args.state_timeout, args.emulate,
                  args.feedback, rate_hz=args.rate, record=args.record)

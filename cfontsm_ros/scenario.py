@@ -52,9 +52,14 @@ class Scenario:
         if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
             path = config_dir() / "scenarios" / f"{path}.yaml"
         doc = yaml.safe_load(path.read_text()) or {}
-        sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS},
-                    "plant.actuator": (doc.get("plant") or {}).get("actuator")}
+        if not isinstance(doc, dict):
+            raise ValueError(f"{path}: a scenario is a mapping of keys, got {type(doc).__name__}")
+        plant = doc.get("plant") or {}
+        sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS if k != "plant.actuator"},
+                    "plant.actuator": plant.get("actuator") if isinstance(plant, dict) else None}
         for where, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
+            if not isinstance(sections[where] or {}, dict):
+                raise ValueError(f"{path}: '{where}' must be a mapping of keys, got {sections[where]!r}")
             unknown = set(sections[where] or {}) - allowed
             if unknown:
                 raise ValueError(f"{path}: unknown {where + ' ' if where else ''}keys {sorted(unknown)}; "

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
-# at import, not in the controller's trajectory callback: loading it there took 190 ms, a stale-state fault
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import make_interp_spline  # here: in a trajectory callback it held the loop 190 ms
 
 
 class Trajectory:
@@ -131,10 +131,15 @@ class Spline(Trajectory):
         knots = np.unique(self._s.t)
         self._left, self._width = knots[:-1].tolist(), np.diff(knots)
         c = np.stack([self._s(knots[:-1], nu) / math.factorial(nu) for nu in range(6)], axis=-1)
+        self._c0 = c
         self._c1 = c[..., 1:] * np.arange(1, 6)
         self._c2 = self._c1[..., 1:] * np.arange(1, 5)
-        # for at(): the same as lists, per piece a (c, c1, c2) per joint
-        self._pieces = [list(zip(*rows)) for rows in zip(c.tolist(), self._c1.tolist(), self._c2.tolist())]
+
+    @cached_property
+    def _pieces(self) -> list:
+        """For at(): the coefficients as lists, per piece a (c, c1, c2) per joint (built on the
+        first call: an offline run that only samples never needs them)."""
+        return [list(zip(*rows)) for rows in zip(self._c0.tolist(), self._c1.tolist(), self._c2.tolist())]
 
     def sample(self, t):
         tt = np.clip(np.asarray(t, float), self.t0, self.t1)

@@ -36,6 +36,8 @@ def test_shipped_scenarios_load(name):
     ("initial: {q0: [0.0, 0.0]}", "unknown initial keys ['q0']"),
     ("reference: {type: min_jerk, waypoints: [[0, 0], [0.1, 0]], move: 1.0}", "unknown reference keys ['move']"),
     ("duraton: 2.0", "unknown keys ['duraton']"),
+    ("plant: 5", "'plant' must be a mapping of keys, got 5"),
+    ("sensors: noisy", "'sensors' must be a mapping of keys, got 'noisy'"),
 ])
 def test_unknown_scenario_key_is_an_error(tmp_path, body, key):
     f = tmp_path / "bad.yaml"

@@ -132,8 +132,9 @@ def test_the_law_differences_stamps_to_the_nanosecond(controller):
 def test_a_built_in_reference_over_the_trajectory_limits_is_rejected(controller):
     from rclpy.parameter import Parameter
     node = controller()
-    r = node.set_parameters([Parameter("reference.frequency_hz", value=[5.0, 0.4])])[0]  # 15.7 rad/s
-    assert not r.successful and "reference.amplitude" in r.reason and "max_velocity" in r.reason, r.reason
+    for f in (5.0, -5.0):  # 15.7 rad/s either way
+        r = node.set_parameters([Parameter("reference.frequency_hz", value=[f, 0.4])])[0]
+        assert not r.successful and "reference.amplitude" in r.reason and "max_velocity" in r.reason, r.reason
     r = node.set_parameters([Parameter("trajectory.max_acceleration", value=1.0)])[0]  # the default asks 2.5
     assert not r.successful and "acceleration 2.53 rad/s^2 of joint2" in r.reason, r.reason
     assert node.set_parameters([Parameter("reference.frequency_hz", value=[0.5, 0.4])])[0].successful

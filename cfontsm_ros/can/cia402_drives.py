@@ -370,9 +370,12 @@ class Cia402Drives(Drives):
                 for nid in self.ids]
         if not any(self._send(SYNC_ID, b"") for _ in range(STOP_TRIES)):
             sent = [False] * len(self.ids)
-        for node, ok in zip(self.nodes, sent):
+        for i, (node, ok) in enumerate(zip(self.nodes, sent)):
             if ok:
-                node.nmt.state = "PRE-OPERATIONAL"
+                try:
+                    node.nmt.state = "PRE-OPERATIONAL"
+                except can.CanError as exc:  # disabled, but its NMT command did not go out
+                    self.bus_error, sent[i] = f"python-can send error (NMT): {exc}", False
         left = [nid for nid, ok in zip(self.ids, sent) if not ok]
         if not left:
             return ""

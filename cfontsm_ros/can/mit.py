@@ -56,9 +56,10 @@ def to_uint(x: float, lo: float, hi: float, bits: int, limit: float = math.inf) 
     clamped = min(max(x, lo, -limit), hi, limit)
     top = (1 << bits) - 1
     code = min(int((clamped - lo) * top / (hi - lo) + 0.5), top)
-    value = from_uint(code, lo, hi, bits)
-    if abs(value) > limit:  # rounded outward: one step toward zero is within it
-        code += -1 if value > 0 else 1
+    if limit < math.inf:
+        value = from_uint(code, lo, hi, bits)
+        if abs(value) > limit:  # rounded outward: one step toward zero is within it
+            code += -1 if value > 0 else 1
     return code, clamped != x
 
 

@@ -99,7 +99,7 @@ def _check_points(window: int, tol: float, horizon: int) -> tuple[np.ndarray, np
     )))
     log_r = np.log(np.exp(-_grid(window, tol, horizon)[0]))
     powers = np.exp(np.outer(j, log_r))
-    powers.flags.writeable = False
+    j.flags.writeable = powers.flags.writeable = False  # cached: shared by every check
     return j, powers
 
 

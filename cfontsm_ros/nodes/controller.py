@@ -95,6 +95,7 @@ class ControllerNode(Node):
         self.add_post_set_parameters_callback(self._after_set)
 
         self._jmap = JointMap(self.joints)
+        self._trajectory_joints = JointMap(self.joints, strict=True)  # a trajectory names no other joint
         self._latest: JointState | None = None
         self._last_stamp: float | None = None
         self._sec0 = 0  # s, the law's time base (see _measure)
@@ -166,17 +167,26 @@ class ControllerNode(Node):
             raise ValueError(f"parameter 'tde_torque' = {values['tde_torque']!r}: one of {list(TDE_TORQUE)}")
 
     def _check_reference(self, values: dict) -> None:
-        """The built-in reference within the trajectory limits: ``A w`` and ``A w^2`` are the
-        peaks of ``A sin(w t + phase)``'s velocity and acceleration."""
-        w = 2.0 * np.pi * np.asarray(values["reference.frequency_hz"], float)
+        """The built-in sinusoid within the trajectory limits: ``A w`` and ``A w^2`` are the
+        peaks of ``A sin(w t + phase)``'s velocity and acceleration (the blend-in onto it at
+        enable is not checked)."""
+        w = 2.0 * np.pi * np.abs(np.asarray(values["reference.frequency_hz"], float))
         a = np.abs(np.asarray(values["reference.amplitude"], float))
-        for what, peak, name, unit in (("velocity", a * w, "max_velocity", "rad/s"),
-                                       ("acceleration", a * w**2, "max_acceleration", "rad/s^2")):
+        try:
+            self._check_peaks(a * w, a * w**2, values)
+        except ValueError as exc:
+            raise ValueError(f"parameters 'reference.amplitude' and 'reference.frequency_hz': the reference "
+                             f"{exc}") from None
+
+    def _check_peaks(self, velocity, acceleration, values: dict) -> None:
+        """ValueError naming the joint if the peak ``|dq_d|`` (rad/s) or ``|ddq_d|`` (rad/s^2),
+        one per joint, goes over ``trajectory.max_velocity`` or ``trajectory.max_acceleration``."""
+        for what, peak, name, unit in (("velocity", velocity, "max_velocity", "rad/s"),
+                                       ("acceleration", acceleration, "max_acceleration", "rad/s^2")):
             limit = values[f"trajectory.{name}"]
             j = int(np.argmax(peak / limit))
             if not peak[j] <= limit:
-                raise ValueError(f"parameters 'reference.amplitude' and 'reference.frequency_hz': the reference "
-                                 f"asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over trajectory.{name} "
+                raise ValueError(f"asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over trajectory.{name} "
                                  f"{limit:g} {unit}")
 
     def _check_law(self, changed: set, values: dict) -> None:
@@ -247,12 +257,12 @@ class ControllerNode(Node):
         self._age = now - stamp
         q, dq, effort = check_state(self._jmap, msg.name, msg.position, msg.velocity, stamp, now,
                                     self._timeout, self._last_stamp, msg.effort if self._use_effort else ())
-        if effort is not None:  # what the drives cannot have applied: a glitch or another convention
-            check_limit(self.joints, effort, self._effort_limits, "effort", f"{EFFORT_MARGIN:g} x torque_limit", "N m")
         silent = steady - self._received  # stamps alone miss a frozen ROS clock (use_sim_time)
         if silent > self._timeout:
             raise ValueError(f"no joint_states received for {silent * 1e3:.1f} ms (limit "
                              f"{self._timeout * 1e3:.0f} ms), though stamped {self._age * 1e3:.1f} ms ago")
+        if effort is not None:  # what the drives cannot have applied: a glitch or another convention
+            check_limit(self.joints, effort, self._effort_limits, "effort", f"{EFFORT_MARGIN:g} x torque_limit", "N m")
         self._last_stamp = stamp
         return stamp, (msg.header.stamp.sec - self._sec0) + 1e-9 * msg.header.stamp.nanosec, q, dq, effort
 
@@ -294,7 +304,7 @@ class ControllerNode(Node):
             self.get_logger().warning("joint_trajectory ignored: the controller is not running")
             return
         try:
-            idx = JointMap(self.joints, strict=True).index(msg.joint_names)
+            idx = self._trajectory_joints.index(msg.joint_names)
             most = self.get_parameter("trajectory.max_points").value
             if len(msg.points) > most:
                 raise ValueError(f"{len(msg.points)} points, over trajectory.max_points {most}")
@@ -311,20 +321,14 @@ class ControllerNode(Node):
             times = [t_now + r for r in rel]
             q, dq, ddq = self._reference.sample(t_now)
             spline = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
-            self._check_limits(spline)
+            try:
+                self._check_peaks(*spline.peaks(), self._values())
+            except ValueError as exc:
+                raise ValueError(f"it {exc}") from None
+            spline.at(t_now)  # builds at()'s tables here, not in the next tick
             self._reference = spline
-        except (ValueError, IndexError) as exc:
+        except ValueError as exc:
             self.get_logger().error(f"joint_trajectory rejected: {exc}")
-
-    def _check_limits(self, spline: Spline) -> None:
-        """ValueError naming the joint if the spline asks more than the trajectory limits."""
-        for what, peak, name, unit in zip(("velocity", "acceleration"), spline.peaks(),
-                                          ("max_velocity", "max_acceleration"), ("rad/s", "rad/s^2")):
-            limit = self.get_parameter(f"trajectory.{name}").value
-            j = int(np.argmax(peak / limit))
-            if not peak[j] <= limit:
-                raise ValueError(f"it asks {what} {peak[j]:.3g} {unit} of {self.joints[j]}, over "
-                                 f"trajectory.{name} {limit:g} {unit}")
 
     # The loop ---------------------------------------------------------------------------
     def _fault(self, cause: str) -> None:
@@ -358,8 +362,9 @@ class ControllerNode(Node):
                 tau = ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
                 sig = ctrl.signals
                 check_limit(self.joints, sig["e"], self._error_limits, "tracking error", "tracking_error_limit", "rad")
-                check_limit(self.joints, [a - b for a, b in zip(dq_d, sig["de"])], self._velocity_limits,
-                            "velocity", "velocity_limit", "rad/s")  # dq = dq_d - de: the law's
+                if self._velocity_limits[0]:  # the law's dq: measured, else dq_d - de
+                    check_limit(self.joints, dq or [a - b for a, b in zip(dq_d, sig["de"])], self._velocity_limits,
+                                "velocity", "velocity_limit", "rad/s")
                 latency = now_ns * 1e-9 - stamp  # from the plant's sample to this command
             except (ValueError, ControlError) as exc:
                 self._fault(str(exc))
