@@ -14,8 +14,9 @@ from bisect import bisect_right
 from functools import cached_property
 from pathlib import Path
 
+# make_interp_spline at import: loaded in a trajectory callback, it held the loop 190 ms
 import numpy as np
-from scipy.interpolate import make_interp_spline  # here: in a trajectory callback it held the loop 190 ms
+from scipy.interpolate import make_interp_spline
 
 
 class Trajectory:
