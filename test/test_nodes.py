@@ -305,8 +305,9 @@ def test_bad_joint_trajectories_are_rejected_and_the_reference_goes_on(rec, node
         cmds = np.array([c[2] for c in data["motor_torque_cmd"]])
         assert np.isfinite(ref).all() and np.isfinite(cmds).all()
         # still the smooth built-in reference (under 1.1 rad/s; the fast one would be 23 rad/s),
-        # by stamps: the recorder may miss samples
-        speed = np.abs(np.diff(ref, axis=0)).max(axis=1) / np.diff(stamps)
+        # by stamps over 10 samples: the recorder may miss samples, and a tick preempted between
+        # its two clock reads puts its stamp a period off (one CI run read 2.35 rad/s sample to sample)
+        speed = np.abs(ref[10:] - ref[:-10]).max(axis=1) / (stamps[10:] - stamps[:-10])
         assert speed.max() < 2.0, speed.max()
     finally:
         rec.node.destroy_publisher(pub)
@@ -367,8 +368,9 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
     allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
                               "os.sched_param(20))"], capture_output=True).returncode == 0
     nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    # 0.5 s: about the priorities, not stalls (CI once stalled sim_plant, at normal priority, 73 ms)
     ctrl = nodes("controller", [CFG / "controller.yaml"],
-                 ["state_timeout:=0.05", "thread_priority:=20", "middleware_priority:=10"])
+                 ["state_timeout:=0.5", "thread_priority:=20", "middleware_priority:=10"])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     enable(rec)
