@@ -64,15 +64,23 @@ def set_params(rec, params, node="controller"):
 
     cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
     get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
+
+    def call(client, request, what):
+        """The response, asking again up to twice: a response can be lost while the server
+        still matches this new client's reader (once in CI, 10 s without one). A set of the
+        same values is idempotent."""
+        for _ in range(3):
+            fut = client.call_async(request)
+            if rec.spin_for(5.0, until=fut.done):
+                return fut.result()
+        raise AssertionError(f"no response to {what} in 3 tries of 5 s")
+
     try:
-        assert cli.wait_for_service(timeout_sec=20.0)
-        fut = cli.call_async(SetParameters.Request(
-            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]))
-        wait_for(rec, fut.done, 10.0, "set_parameters")
-        results = fut.result().results
-        fut = get.call_async(GetParameters.Request(names=list(params)))
-        wait_for(rec, fut.done, 10.0, "get_parameters")
-        values = [list(v.double_array_value) or v.double_value for v in fut.result().values]
+        assert cli.wait_for_service(timeout_sec=20.0) and get.wait_for_service(timeout_sec=20.0)
+        results = call(cli, SetParameters.Request(
+            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]), "set_parameters").results
+        got = call(get, GetParameters.Request(names=list(params)), "get_parameters")
+        values = [list(v.double_array_value) or v.double_value for v in got.values]
         return results, values
     finally:
         rec.node.destroy_client(cli)
