@@ -110,14 +110,10 @@ def _tune(args) -> int:
 
 
 def _demo(args) -> int:
-    import random
-
     from .demo import demo, stop_on_signals
 
-    # a domain of its own: one exported in this shell may be a live arm's
-    mine = os.environ.get("ROS_DOMAIN_ID")
-    os.environ["ROS_DOMAIN_ID"] = str(args.domain_id if args.domain_id is not None else
-                                      random.choice([d for d in range(1, 101) if str(d) != mine]))
+    if args.domain_id is not None:  # else ros_env() takes one of its own, never this shell's
+        os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
     _writable("--out", args.out, directory=True)
     _writable("--json", args.json)
     if args.record and Path(args.record).exists():

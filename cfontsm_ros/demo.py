@@ -19,9 +19,14 @@ from .config import config_dir
 
 
 def ros_env() -> dict:
-    """This process's environment with DDS kept on loopback and a domain of its own."""
+    """This process's environment with DDS kept on loopback and a ROS_DOMAIN_ID of its own,
+    for the nodes it starts: ``CFONTSM_DOMAIN_ID`` if set, else a random one that is never the
+    ``ROS_DOMAIN_ID`` exported in the shell (it may be a live arm's), kept for the process."""
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 100)))
+    if "CFONTSM_DOMAIN_ID" not in os.environ:
+        shell = os.environ.get("ROS_DOMAIN_ID")
+        os.environ["CFONTSM_DOMAIN_ID"] = str(random.choice([d for d in range(1, 101) if str(d) != shell]))
+    os.environ["ROS_DOMAIN_ID"] = os.environ["CFONTSM_DOMAIN_ID"]
     return dict(os.environ)
 
 

@@ -8,6 +8,7 @@ import pytest
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
+os.environ["CFONTSM_DOMAIN_ID"] = os.environ["ROS_DOMAIN_ID"]  # the nodes the tests start use it too
 
 
 @pytest.fixture(scope="module")

@@ -36,7 +36,7 @@ def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
     f = tmp_path / "strict.yaml"
     f.write_text("controller:\n  ros__parameters:\n    tracking_error_limit: 0.00001\n")  # 10 µrad: faults
     domain = os.environ["ROS_DOMAIN_ID"]
-    monkeypatch.setenv("ROS_DOMAIN_ID", domain)  # restored afterwards: the demo sets its own
+    monkeypatch.setenv("CFONTSM_DOMAIN_ID", domain)  # restored afterwards: --domain-id sets it
     out = tmp_path / "s.json"
     assert main(["demo", "--duration", "2", "--params", str(f), "--out", "", "--json", str(out),
                  "--domain-id", domain]) == 1
@@ -65,3 +65,17 @@ def test_demo_stops_its_nodes_when_it_cannot_start_listening(monkeypatch):
     finally:
         rclpy.try_shutdown()
     assert len(started) == 2 and all(p.poll() is not None for p in started)
+
+
+def test_the_nodes_started_never_join_the_shells_domain(monkeypatch):
+    """Without CFONTSM_DOMAIN_ID (a benchmark or the demo run from a shell on the arm's
+    computer), the nodes get a domain of their own, never the exported ROS_DOMAIN_ID."""
+    import cfontsm_ros.demo as d
+    for _ in range(50):
+        monkeypatch.delenv("CFONTSM_DOMAIN_ID")
+        monkeypatch.setenv("ROS_DOMAIN_ID", "42")
+        env = d.ros_env()
+        assert env["ROS_DOMAIN_ID"] != "42" and env["ROS_DOMAIN_ID"] == env["CFONTSM_DOMAIN_ID"]
+        assert d.ros_env()["ROS_DOMAIN_ID"] == env["ROS_DOMAIN_ID"]  # kept for the process
+    monkeypatch.setenv("CFONTSM_DOMAIN_ID", "7")
+    assert d.ros_env()["ROS_DOMAIN_ID"] == "7"
