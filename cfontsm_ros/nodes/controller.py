@@ -322,7 +322,8 @@ class ControllerNode(Node):
             q, dq, ddq = self._reference.sample(t_now)
             spline = Spline([t_now] + times, np.vstack([q, pos]), dq, ddq)
             try:
-                self._check_peaks(*spline.peaks(), self._values())
+                limits = {k: self.get_parameter(k).value for k in ("trajectory.max_velocity", "trajectory.max_acceleration")}
+                self._check_peaks(*spline.peaks(), limits)
             except ValueError as exc:
                 raise ValueError(f"it {exc}") from None
             spline.at(t_now)  # builds at()'s tables here, not in the next tick
