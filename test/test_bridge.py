@@ -594,3 +594,22 @@ def test_mit_stop_names_the_motors_it_could_not_take_out_of_motor_mode(rig):
     r.buses[0].send = real_send
     assert why.startswith("MIT motor(s) [3, 7] may stay in motor mode: exit not sent (python-can send error"), why
     assert r.bridge.stop() == ""
+
+
+def test_mit_set_zero_that_failed_to_send_is_reported(rig):
+    """The operator must not be told the zero moved when a motor never got the frame."""
+    from cfontsm_ros.can import mit
+    r = rig("mit")
+    r.run(0.1)
+    real_send = r.buses[0].send
+
+    def no_zero_to_7(msg, timeout=None):
+        if bytes(msg.data) == mit.SET_ZERO and msg.arbitration_id == 7:
+            raise can.CanOperationError("Transmit buffer full")
+        return real_send(msg, timeout)
+
+    r.buses[0].send = no_zero_to_7
+    why = r.drives.set_zero()  # the rig's offsets are not 0, which the bridge refuses first
+    r.buses[0].send = real_send
+    assert why.startswith("set_zero not sent to MIT motor(s) [7], their zero is unchanged (python-can"), why
+    assert r.drives.set_zero() == ""

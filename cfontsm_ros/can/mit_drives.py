@@ -93,12 +93,12 @@ class MitDrives(Drives):
         return self._mode[i]
 
     def set_zero(self) -> str:
-        """Make the present position each motor's zero; only outside motor mode."""
+        """Make the present position each motor's zero; only outside motor mode. Returns the
+        motors whose frame python-can could not send (their zero is unchanged), or ''."""
         if any(m != REST for m in self._mode):
             return "set_zero needs every motor out of motor mode (disable first)"
-        for motor in self.ids:
-            self._send(motor, mit.SET_ZERO)
-        return ""
+        failed = [motor for motor in self.ids if not self._send(motor, mit.SET_ZERO)]
+        return f"set_zero not sent to MIT motor(s) {failed}, their zero is unchanged ({self.bus_error})" if failed else ""
 
     def stop(self) -> str:
         self.send(np.zeros(len(self.ids)), enable=False)
