@@ -10,27 +10,43 @@ from rosbags.rosbag2 import Reader
 
 from .record import TYPESTORE
 
-# topic in the bag -> (the analysis' name, the field that carries the values)
-FIELDS = {"/joint_states": ("joint_states", "position"), "/motor_torque_cmd": ("motor_torque_cmd", "effort"),
-          "/controller/reference": ("reference", "position")}
+# the topic's last name component (the analysis' name) -> the field that carries the values
+FIELDS = {"joint_states": "position", "motor_torque_cmd": "effort", "reference": "position"}
+JOINT_STATE = "sensor_msgs/msg/JointState"
+
+
+def find_topics(path, connections) -> dict:
+    """``{topic: the analysis' name}``: the JointState topics of :data:`FIELDS` under whatever
+    namespace they were recorded (``/arm/joint_states``; ``/controller/reference``, a renamed
+    controller's ``/arm/ctrl/reference``); a ValueError if the bag holds one under two names."""
+    topics = {c.topic: c.topic.rsplit("/", 1)[-1] for c in connections
+              if c.msgtype == JOINT_STATE and c.topic.rsplit("/", 1)[-1] in FIELDS}
+    for name in FIELDS:
+        same = sorted(t for t, n in topics.items() if n == name)
+        if len(same) > 1:
+            raise ValueError(f"{path}: holds {name} under {len(same)} names {same}: which to plot is"
+                             " ambiguous (cfontsm plot reads one arm's run)")
+    return topics
 
 
 def read_bag(path) -> dict:
     """``{joint_states, motor_torque_cmd, reference}``: lists of (stamp s, receipt s, values)."""
-    data = {name: [] for name, _ in FIELDS.values()}
+    data = {name: [] for name in FIELDS}
     with Reader(Path(path)) as reader:
-        conns = [c for c in reader.connections if c.topic in FIELDS]
-        for conn, t_ns, raw in reader.messages(connections=conns):
-            name, field = FIELDS[conn.topic]
+        topics = find_topics(path, reader.connections)
+        conns = [c for c in reader.connections if c.topic in topics]
+        for conn, t_ns, raw in reader.messages(connections=conns) if conns else ():  # none: rosbags reads all
+            name = topics[conn.topic]
             m = TYPESTORE.deserialize_cdr(raw, conn.msgtype)
             stamp = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-            data[name].append((stamp, t_ns * 1e-9, list(getattr(m, field))))
+            data[name].append((stamp, t_ns * 1e-9, list(getattr(m, FIELDS[name]))))
     return data
 
 
 def plot_bag(path, out_dir="plots") -> list:
     """The demo's tracking, error and torque plots of a bag with ``/controller/reference`` (a
-    controller's or the demo's); of any other (a plant's), joint positions and commanded torques."""
+    controller's or the demo's); of any other (a plant's), joint positions and commanded torques.
+    The topics may be under a namespace (:func:`find_topics`)."""
     from .demo import analyse, plot_analysis
     data, name = read_bag(path), Path(path).name
     if data["reference"]:

@@ -158,7 +158,8 @@ def main(argv=None) -> int:
     d.set_defaults(func=_demo)
     b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag (without a"
                                     " /controller/reference, as in a plant's: positions and torques)")
-    b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter)")
+    b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter; its"
+                               " topics under any one namespace)")
     b.add_argument("--out", default="plots", help="directory for the plots (default plots)")
     b.set_defaults(func=_plot)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
@@ -179,8 +180,9 @@ def main(argv=None) -> int:
                    help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
     t.add_argument("--gains", action="append", default=[],
-                   help="start from these gains (over the shipped ones; the gains run replace a scenario's"
-                        " controllers: overrides)")
+                   help="start from these gains (over the shipped ones); the order of a run's gains as in"
+                        " compare: the shipped gains, a scenario's controllers: overrides, these files, the"
+                        " searched gains")
     t.add_argument("--out", required=True, help="gains YAML to write")
     t.set_defaults(func=_tune)
     argv = sys.argv[1:] if argv is None else list(argv)

@@ -14,6 +14,7 @@ import numpy as np
 import yaml
 
 from .config import config_dir
+from .control import CONTROLLERS
 from .plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
 from .trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 
@@ -27,7 +28,21 @@ _SECTION_KEYS = {
     "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
     "initial": {"q"},
     "reference": {"type", "offset", "components", "waypoints", "move_s", "dwell_s", "file"},
+    "controllers": set(CONTROLLERS),
 }
+
+
+def _where(path, name) -> str:
+    """How a scenario's errors begin: its file (when it has one), then its name."""
+    return f"{path}: scenario {name}" if path else f"scenario {name}"
+
+
+def _float(value, key: str) -> float:
+    """``value`` as a float; else a ValueError naming ``key`` (``plant.payload``)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{key} must be a number, got {value!r}") from None
 
 
 @dataclass
@@ -47,37 +62,68 @@ class Scenario:
 
     @classmethod
     def load(cls, path) -> "Scenario":
-        """Read a scenario file; a bare name is looked up in the shipped scenarios."""
+        """Read a scenario file; a bare name is looked up in the shipped scenarios. Every error
+        is a ValueError naming the file and the scenario (a YAML syntax error: ``yaml.YAMLError``)."""
         path = Path(path)
         if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
             path = config_dir() / "scenarios" / f"{path}.yaml"
         doc = yaml.safe_load(path.read_text()) or {}
         if not isinstance(doc, dict):
             raise ValueError(f"{path}: a scenario is a mapping of keys, got {type(doc).__name__}")
+        name = path.stem if doc.get("name") is None else doc["name"]
+        where = _where(path, name)
         plant = doc.get("plant") or {}
         sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS if k != "plant.actuator"},
                     "plant.actuator": plant.get("actuator") if isinstance(plant, dict) else None}
-        for where, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
-            if not isinstance(sections[where] or {}, dict):
-                raise ValueError(f"{path}: '{where}' must be a mapping of keys, got {sections[where]!r}")
-            unknown = set(sections[where] or {}) - allowed
+        for section, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
+            if not isinstance(sections[section] or {}, dict):
+                raise ValueError(f"{where}: '{section}' must be a mapping of keys, got {sections[section]!r}")
+            unknown = set(sections[section] or {}) - allowed
             if unknown:
-                raise ValueError(f"{path}: unknown {where + ' ' if where else ''}keys {sorted(unknown)}; "
+                raise ValueError(f"{where}: unknown {section + ' ' if section else ''}keys {sorted(unknown)}; "
                                  f"allowed {sorted(allowed)}")
-        sc = cls(name=doc.get("name", path.stem), path=path,
-                 **{k: doc[k] for k in _KEYS - {"name"} if k in doc and doc[k] is not None})
-        sc.metrics_window = tuple(float(x) for x in sc.metrics_window)
+        sc = cls(name=name, path=path, **{k: doc[k] for k in _KEYS - {"name"} if k in doc and doc[k] is not None})
         sc.check()
         return sc
 
     def check(self) -> None:
+        """Build once what a run builds, so that a bad value fails before any run: a ValueError
+        naming the file and the scenario; ``duration``, ``dt`` and ``metrics_window`` (s) become
+        floats."""
+        try:
+            self._check()
+        except (ValueError, TypeError, KeyError, OSError) as exc:  # float("abc"), [1]["amplitude"], ...
+            raise ValueError(f"{_where(self.path, self.name)}: "
+                             f"{f'missing key {exc}' if isinstance(exc, KeyError) else exc}") from None
+
+    def _check(self) -> None:
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a string, got {self.name!r}")
+        self.duration, self.dt = _float(self.duration, "duration"), _float(self.dt, "dt")
         if not (self.duration > 0 and 0 < self.dt <= 0.01):
-            raise ValueError(f"scenario {self.name}: need duration > 0 and 0 < dt <= 0.01 s")
-        lo, hi = self.metrics_window
+            raise ValueError("need duration > 0 and 0 < dt <= 0.01 s")
+        window = self.metrics_window
+        if not isinstance(window, (list, tuple)) or len(window) != 2:
+            raise TypeError(f"metrics_window must be [start, end] (s), got {window!r}")
+        lo, hi = self.metrics_window = tuple(_float(x, "metrics_window") for x in window)
         if not 0 <= lo < hi <= self.duration:
-            raise ValueError(f"scenario {self.name}: metrics_window must lie in [0, duration]")
+            raise ValueError("metrics_window must lie in [0, duration]")
         self.make_reference()
         self.make_plant()
+        self.make_actuator()
+        self.make_encoder()
+        self._check_controllers()
+
+    def _check_controllers(self) -> None:
+        """Each controller of ``controllers:`` with the scenario's overrides, as compare builds it."""
+        from .compare import controller_for  # compare imports this module
+        for kind, overrides in (self.controllers or {}).items():
+            if not isinstance(overrides or {}, dict):
+                raise TypeError(f"'controllers.{kind}' must be a mapping of gains, got {overrides!r}")
+            try:
+                controller_for(self, kind)
+            except ValueError as exc:
+                raise ValueError(f"controllers.{kind}: {exc}") from None
 
     @property
     def torque_limit(self) -> np.ndarray:
@@ -91,21 +137,22 @@ class Scenario:
     def make_plant(self) -> CableDrivenArm:
         p = self.plant
         dist = Disturbance(self.disturbance.get("sinusoids", ()), self.disturbance.get("steps", ()))
-        plant = reference_arm(float(p.get("payload", 0.0)), float(p.get("stiffness_scale", 1.0)),
-                              float(p.get("friction_scale", 1.0)), float(p.get("inertia_scale", 1.0)),
-                              dist)
+        plant = reference_arm(*(_float(p.get(k, d), f"plant.{k}") for k, d in (
+            ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))), dist)
         plant.reset(self.q0)
         return plant
 
     def make_actuator(self) -> Actuator:
         a = self.plant.get("actuator") or {}
-        return Actuator(self.torque_limit, a.get("mode", "none"), float(a.get("lag_s", 0.0)),
-                        a.get("delay_steps", 1))
+        return Actuator(self.torque_limit, a.get("mode", "none"),
+                        _float(a.get("lag_s", 0.0), "plant.actuator.lag_s"), a.get("delay_steps", 1))
 
     def make_encoder(self) -> Encoder:
         s = self.sensors
-        return Encoder(2, np.deg2rad(float(s.get("encoder_resolution_deg", 0.009))),
-                       np.deg2rad(float(s.get("noise_std_deg", 0.0))), int(s.get("seed", 0)))
+        deg = {k: _float(s.get(k, d), f"sensors.{k}") for k, d in (("encoder_resolution_deg", 0.009),
+                                                                   ("noise_std_deg", 0.0))}
+        return Encoder(2, np.deg2rad(deg["encoder_resolution_deg"]), np.deg2rad(deg["noise_std_deg"]),
+                       int(s.get("seed", 0)))
 
     def make_reference(self):
         r = dict(self.reference) or {"type": "sinusoids",
@@ -118,4 +165,4 @@ class Scenario:
         if kind == "csv":
             f = Path(r["file"])
             return CsvTrajectory(f if f.is_absolute() or self.path is None else self.path.parent / f)
-        raise ValueError(f"scenario {self.name}: reference type must be sinusoids, min_jerk or csv, got {kind!r}")
+        raise ValueError(f"reference type must be sinusoids, min_jerk or csv, got {kind!r}")

@@ -7,9 +7,13 @@ closed-loop runs of the scenario: the start point (the centre of the box, or the
 budget, then Nelder–Mead from the best point for the rest. Command and seed fix the result. The
 objective is ``mean RMSE (rad) + 1e-5 mean chattering (N m) + 0.1 saturated fraction`` and
 10 more for a diverged run; given several scenarios, the worst of them (so gains that are good
-on one and fragile on another lose). Non-searched gains (``tde_cutoff_hz``, ``torque_limit``)
-stay. The gains run replace a scenario's ``controllers:`` overrides, as the written file does
-in ``cfontsm compare --gains``.
+on one and fragile on another lose). Each run merges the gains as ``cfontsm compare`` does
+(:func:`~cfontsm_ros.compare.controller_for`): the shipped gains, a scenario's ``controllers:``
+overrides, ``gain_files``, then the searched gains; so the gains not searched
+(``tde_cutoff_hz``) keep a scenario's override unless a gain file sets them, and the torque limit
+is the plant's. The result holds every gain (a complete parameter file): the searched ones
+over the shipped gains and ``gain_files``; a scenario's override of a gain not searched is not
+in it, and ``cfontsm compare --gains`` with the file replaces that override.
 """
 
 from __future__ import annotations
@@ -87,8 +91,9 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
         if len(history) >= budget:
             return min(h[0] for h in history)  # budget spent: no more runs
         gains = space.to_gains(u, base)
+        searched = {k: gains[k] for k in SEARCH[kind]}
         score, m = max(((objective(m, sc.metrics_window[1] - sc.metrics_window[0]), m)
-                        for sc in scenarios for m in [run_one(sc, kind, gains=gains)[1]]),
+                        for sc in scenarios for m in [run_one(sc, kind, gain_files, searched)[1]]),
                        key=lambda x: x[0])
         history.append((score, gains, m))
         best = min(h[0] for h in history)

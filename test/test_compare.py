@@ -148,11 +148,45 @@ def test_compare_gains_file_wins_over_the_scenario_overrides(tmp_path):
     assert rmse != pytest.approx(run_one(Scenario.load(sc), "pid")[1]["rmse"])  # the override's kp: another run
 
 
+def test_tune_keeps_a_scenario_override_of_a_gain_it_does_not_search(tmp_path):
+    """tdc_pd's ``tde_cutoff_hz`` is not searched: the tune's runs take the scenario's, unless a
+    ``--gains`` file sets it (the order of compare); the searched gains are the tune's."""
+    from cfontsm_ros.tune import SEARCH, objective, tune
+    sc = Scenario.load(short_scenario(tmp_path / "short.yaml", controllers={"tdc_pd": {"tde_cutoff_hz": [5.0, 5.0]}}))
+    cutoff = tmp_path / "cutoff.yaml"
+    cutoff.write_text(yaml.safe_dump({"controller": {"ros__parameters": {"tdc_pd": {"tde_cutoff_hz": [20.0, 20.0]}}}}))
+    for files in ([], [cutoff]):
+        r = tune("tdc_pd", [sc], budget=4, seed=3, gain_files=files)
+        searched = {k: r["gains"][k] for k in SEARCH["tdc_pd"]}
+        assert r["score"] == objective(run_one(sc, "tdc_pd", files, searched)[1], 0.5)
+    assert r["gains"]["tde_cutoff_hz"] == [20.0, 20.0]  # the file's, in the gains written
+    assert objective(run_one(sc, "tdc_pd", gains={**searched, "tde_cutoff_hz": [5.0, 5.0]})[1], 0.5) != r["score"]
+
+
 def test_compare_rejects_two_scenarios_of_one_name(tmp_path, capsys):
     from cfontsm_ros.cli import main
     a, b = short_scenario(tmp_path / "a.yaml"), short_scenario(tmp_path / "b.yaml", description="B")
     assert main(["compare", "--scenario", str(a), "--scenario", str(b), "--controllers", "pid"]) == 2
     assert capsys.readouterr().err == f"cfontsm compare: error: two scenarios named 'short': {a} and {b}\n"
+
+
+@pytest.mark.parametrize("body,error", [
+    ("plant: {payload: abc}", "plant.payload must be a number, got 'abc'"),
+    ("duration: abc", "duration must be a number, got 'abc'"),
+    ("metrics_window: 5", "metrics_window must be [start, end] (s), got 5"),
+    ("reference: {type: sinusoids}", "missing key 'components'"),
+    ("sensors: {seed: abc}", "invalid literal for int() with base 10: 'abc'"),
+    ("controllers: 5", "'controllers' must be a mapping of keys, got 5"),
+    ("controllers: {pid: {kp: abc}}", "controllers.pid: parameter 'kp' = 'abc': not a number"),
+    ("plant: {stiffnes_scale: 0.5}", "unknown plant keys ['stiffnes_scale']"),
+])
+def test_a_bad_scenario_value_is_one_error_line_naming_the_file_and_scenario(tmp_path, capsys, body, error):
+    from cfontsm_ros.cli import main
+    f = tmp_path / "bad.yaml"
+    f.write_text(f"name: wrong\nduration: 1.0\nmetrics_window: [0.5, 1.0]\n{body}\n")
+    assert main(["compare", "--scenario", str(f), "--controllers", "pid"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"cfontsm compare: error: {f}: scenario wrong: {error}") and err.count("\n") == 1, err
 
 
 YAML_ERROR = "expected the node content, but found '<stream end>' (while parsing a flow node)"

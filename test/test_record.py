@@ -59,6 +59,41 @@ def test_plot_of_a_bag_without_reference_draws_positions_and_torques(tmp_path, c
     assert {f.name for f in (tmp_path / "plots").iterdir()} == {"positions.png", "torques.png"}
 
 
+def test_plot_of_a_bag_recorded_under_a_namespace(tmp_path, capsys):
+    """A controller's bag under ``-r __ns:=/arm -r __node:=ctrl`` (its topics' names, as in
+    test_node_record_parameter_under_a_namespace_and_a_new_name): ``cfontsm plot`` finds them by
+    their last name and their type."""
+    from cfontsm_ros.bag import read_bag
+    from cfontsm_ros.cli import main
+    topics = ("/arm/joint_states", "/arm/motor_torque_cmd", "/arm/ctrl/reference")
+    bag = BagWriter(tmp_path / "ctrl_bag", {t: "sensor_msgs/msg/JointState" for t in topics})
+    for i in range(20):
+        for t in topics:
+            bag.write(t, i * 1_000_000, cdr_joint_state(i, 2))
+    bag.close()
+    data = read_bag(tmp_path / "ctrl_bag")
+    assert {k: len(v) for k, v in data.items()} == {"joint_states": 20, "motor_torque_cmd": 20, "reference": 20}
+    assert main(["plot", str(tmp_path / "ctrl_bag"), "--out", str(tmp_path / "plots")]) == 0
+    assert "RMSE per joint ['0.000 mrad', '0.000 mrad'] over 20 reference samples" in capsys.readouterr().out
+    assert {f.name for f in (tmp_path / "plots").iterdir()} == {"tracking.png", "errors.png", "torques.png"}
+
+
+@pytest.mark.parametrize("topics,error", [
+    (("/arm/joint_states", "/leg/joint_states"), ("{path}: holds joint_states under 2 names ['/arm/joint_states',"
+                                                  " '/leg/joint_states']: which to plot is ambiguous (cfontsm plot"
+                                                  " reads one arm's run)")),
+    (("/arm/drive_emulator/plant_state",), "bag: nothing to plot: 0 joint states and no /controller/reference"),
+])
+def test_plot_of_a_bag_without_one_run_to_plot_is_one_error_line(tmp_path, capsys, topics, error):
+    from cfontsm_ros.cli import main
+    bag = BagWriter(tmp_path / "bag", {t: "sensor_msgs/msg/JointState" for t in topics})
+    for t in topics:
+        bag.write(t, 0, cdr_joint_state(0, 2))
+    bag.close()
+    assert main(["plot", str(tmp_path / "bag"), "--out", str(tmp_path / "plots")]) == 2
+    assert capsys.readouterr().err == f"cfontsm plot: error: {error.format(path=tmp_path / 'bag')}\n"
+
+
 ros = pytest.mark.skipif(os.environ.get("CFONTSM_REQUIRE_ROS") != "1" and not __import__("importlib").util.find_spec("rclpy"),
                          reason="needs rclpy")
 
