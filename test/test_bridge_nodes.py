@@ -212,7 +212,7 @@ class InProcess:
     """A BridgeNode in this process (an rclpy context of its own, never spun: the test calls
     its cycle) and emulated drives in a thread, on a python-can virtual bus."""
 
-    def __init__(self, protocol, **params):
+    def __init__(self, protocol, ros_args=(), **params):
         import can
         import rclpy
         from rclpy.context import Context
@@ -222,7 +222,7 @@ class InProcess:
         from cfontsm_ros.can.transmission import Transmission
         from cfontsm_ros.plant import reference_arm
         self.ctx = Context()
-        rclpy.init(context=self.ctx)
+        rclpy.init(context=self.ctx, args=["--ros-args", *ros_args] if ros_args else None)
         channel = uuid.uuid4().hex
         self.emu_bus = can.Bus(interface="virtual", channel=channel)
         self.emu = DriveEmulator(self.emu_bus, protocol, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
@@ -273,8 +273,8 @@ class InProcess:
 def in_process():
     made = []
 
-    def make(protocol, **params):
-        made.append(InProcess(protocol, **params))
+    def make(protocol, ros_args=(), **params):
+        made.append(InProcess(protocol, ros_args, **params))
         return made[-1]
 
     yield make
@@ -362,3 +362,57 @@ def test_mit_set_zero_only_with_every_offset_zero(in_process, offset):
     else:
         assert r.success, r.message
         assert abs(q[0] + math.pi / 2) < 0.05 and np.allclose(node.bridge.sample.q, 0.0, atol=0.01)
+
+
+def _two_publishers(ctx, topic, node, seconds=5.0):
+    """Two publishers on ``topic`` (two nodes of ``ctx``), once ``node`` sees both in the graph."""
+    import rclpy
+    from sensor_msgs.msg import JointState
+    others = [rclpy.create_node(f"commander{i}", context=ctx) for i in range(2)]
+    for other in others:
+        other.create_publisher(JointState, topic, 10)
+    end = time.monotonic() + seconds
+    while node.count_publishers(topic) < 2 and time.monotonic() < end:
+        time.sleep(0.02)
+    assert node.count_publishers(topic) == 2
+    return others
+
+
+def test_two_commanders_on_a_remapped_command_topic_fault_the_bridge(in_process):
+    """Graph queries take a topic name as given, not remapped: the check must ask for the
+    subscription's own name, or under a remap it counts another topic's publishers."""
+    a = in_process("mit", ros_args=["-r", "motor_torque_cmd:=/arm/cmd"])
+    node = a.start()
+    assert node._sub_cmd.topic_name == "/arm/cmd"
+    others = _two_publishers(a.ctx, "/arm/cmd", node)
+    try:
+        node._check_commanders()
+        assert node.bridge.mode.value == "fault" and node.bridge.cause.startswith(
+            "2 publishers on /arm/cmd (two commanders)"), node.bridge.cause
+    finally:
+        for other in others:
+            other.destroy_node()
+
+
+def test_two_commanders_on_a_remapped_command_topic_zero_the_sim_plant():
+    import rclpy
+    from rclpy.context import Context
+    from sensor_msgs.msg import JointState
+
+    from cfontsm_ros.nodes.sim_plant import SimPlantNode
+    ctx = Context()
+    rclpy.init(context=ctx, args=["--ros-args", "-r", "motor_torque_cmd:=/arm/cmd"])
+    try:
+        plant = SimPlantNode(context=ctx)
+        others = _two_publishers(ctx, "/arm/cmd", plant)
+        m = JointState(name=["joint1", "joint2"], effort=[1.0, 1.0])
+        m.header.stamp = plant.get_clock().now().to_msg()
+        plant._on_cmd(m)
+        plant._count_commanders()
+        assert not plant._command().any() and plant._cause == "2 publishers on /arm/cmd (two commanders)", \
+            plant._cause
+        for other in others:
+            other.destroy_node()
+        plant.destroy_node()
+    finally:
+        ctx.try_shutdown()

@@ -105,7 +105,7 @@ class BridgeNode(Node):
         self._logged_mode = Mode.DISABLED
         self._last_bits, self._last_diag = 0, time.monotonic()
 
-        self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
+        self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(SetBool, "~/enable", self._on_enable)
@@ -139,11 +139,12 @@ class BridgeNode(Node):
         self._cmd, self._cmd_at = msg, time.monotonic()
 
     def _check_commanders(self) -> None:
-        n = self.count_publishers("motor_torque_cmd")
+        topic = self._sub_cmd.topic_name  # as remapped: graph queries take a name as it is
+        n = self.count_publishers(topic)
         if n > 1 and self.bridge.mode is not Mode.FAULT:
-            infos = self.get_publishers_info_by_topic("motor_torque_cmd")
+            infos = self.get_publishers_info_by_topic(topic)
             who = sorted({f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos})
-            self.bridge.fault(f"{n} publishers on motor_torque_cmd (two commanders): {who}")
+            self.bridge.fault(f"{n} publishers on {topic} (two commanders): {who}")
 
     def _on_enable(self, request, response):
         response.success, response.message = self.bridge.enable(request.data, time.monotonic())

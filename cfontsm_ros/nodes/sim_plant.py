@@ -28,8 +28,8 @@ from .recorder import start_recording
 
 
 class SimPlantNode(Node):
-    def __init__(self):
-        super().__init__("sim_plant")
+    def __init__(self, **kwargs):
+        super().__init__("sim_plant", **kwargs)
         p = self.declare_parameter
         ro = dict(read_only=True)
         declare_loop_parameters(self)
@@ -66,7 +66,7 @@ class SimPlantNode(Node):
         self._reset()
 
         self.add_post_set_parameters_callback(self._after_set)
-        self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
+        self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -94,7 +94,7 @@ class SimPlantNode(Node):
         return response
 
     def _count_commanders(self) -> None:
-        self._commanders = self.count_publishers("motor_torque_cmd")
+        self._commanders = self.count_publishers(self._sub_cmd.topic_name)  # as remapped
 
     def _on_cmd(self, msg: JointState) -> None:
         self._cmd = msg
@@ -106,7 +106,7 @@ class SimPlantNode(Node):
             return np.zeros(2)
         try:
             if self._commanders > 1:
-                raise ValueError(f"{self._commanders} publishers on motor_torque_cmd (two commanders)")
+                raise ValueError(f"{self._commanders} publishers on {self._sub_cmd.topic_name} (two commanders)")
             if len(msg.effort) != len(msg.name):
                 raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
             age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
