@@ -416,3 +416,39 @@ def test_two_commanders_on_a_remapped_command_topic_zero_the_sim_plant():
         plant.destroy_node()
     finally:
         ctx.try_shutdown()
+
+
+class Published:
+    """Stands in for a publisher: keeps what was published."""
+
+    def __init__(self):
+        self.sent = []
+
+    def publish(self, msg):
+        self.sent.append(msg)
+
+
+def test_the_bridge_diagnostics_say_whether_commands_arrive_in_every_mode(in_process):
+    """``command`` is what the checklist waits for ("fresh") before enabling the controller,
+    and a monitor reads the bus status: both must be about now, whatever the mode."""
+    a = in_process("mit")
+    node = a.start()
+    node._pub_diag = Published()
+
+    def bus():
+        node._diagnostics()
+        st = node._pub_diag.sent[-1].status[0]
+        return st.level, st.message, {kv.key: kv.value for kv in st.values}["command"]
+
+    a.run(0.1)
+    assert bus() == (b"\x00", "disabled", "no command yet")
+    a.run(0.1, tau=[0.0, 0.0])                     # a controller's zero torque, bridge disabled
+    assert bus() == (b"\x00", "disabled", "fresh")
+    a.run(0.6)                                     # the commander left (command_timeout 0.5 s)
+    level, message, command = bus()
+    assert level == b"\x00" and message == "disabled" and command.startswith("command is stale: received"), command
+    a.enable()
+    assert bus() == (b"\x00", "running", "fresh")
+    a.run(0.6)                                     # running, and the commands stop: zero torque
+    level, message, command = bus()
+    assert level == b"\x01" and message.startswith("running: zero torque, command is stale"), message

@@ -189,13 +189,17 @@ class BridgeNode(Node):
         self._stats.tick(start, ready, time.perf_counter())
 
     def _command(self, now: float, ros_now):
-        """The newest command's joint torques if it is usable, else None (zero torque).
-        ``now``: time.monotonic(); ``ros_now``: the node's clock (the system clock)."""
+        """The newest command's joint torques if it is usable and the bridge runs, else None
+        (zero torque). ``now``: time.monotonic(); ``ros_now``: the node's clock (the system
+        clock). Checked in every mode, so the diagnostics' ``command`` says whether usable
+        commands arrive before an enable too, and after a run whether they still do."""
         b = self.bridge
-        if self._cmd is None or b.mode is not Mode.RUNNING:
+        if self._cmd is None:
             return None
         c = self._cmd
         tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9, now - self._cmd_at)
+        if b.mode is not Mode.RUNNING:
+            return None
         if tau is None:
             self.get_logger().warning(f"zero torque: {b.command_issue}", throttle_duration_sec=1.0)
         return tau
@@ -224,13 +228,16 @@ class BridgeNode(Node):
         load = (d.bits - self._last_bits) / (now - self._last_diag) / self.hw.bitrate
         self._last_bits, self._last_diag = d.bits, now
         level = {Mode.RUNNING: "ok", Mode.DISABLED: "ok", Mode.FAULT: "error"}[b.mode]
+        # running, but the arm gets zero torque: no usable command, or a drive not enabled yet
+        bus_level = "warn" if b.mode is Mode.RUNNING and b.command_issue else level
         s = self._stats.summary()
         values = dict(mode=b.mode.value, cause=b.cause, command=b.command_issue or "fresh",
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
                       unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
                       internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
                       saturated_cycles=b.saturated_cycles, **loop_values(s))
-        statuses = [status(self, "bus", level, b.mode.value + (f": {b.cause}" if b.cause else ""), values)]
+        why = b.cause or (f"zero torque, {b.command_issue}" if bus_level != level else "")
+        statuses = [status(self, "bus", bus_level, b.mode.value + (f": {why}" if why else ""), values)]
         for i, nid in enumerate(d.ids):
             age = now - d.received_at[i]
             fault = d.faults[i]
