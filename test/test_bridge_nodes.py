@@ -4,6 +4,7 @@ services from a test node. Bounds are generous: 2 shared cores."""
 
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -452,3 +453,15 @@ def test_the_bridge_diagnostics_say_whether_commands_arrive_in_every_mode(in_pro
     a.run(0.6)                                     # running, and the commands stop: zero torque
     level, message, command = bus()
     assert level == b"\x01" and message.startswith("running: zero torque, command is stale"), message
+
+
+@pytest.mark.parametrize("name,value,expect", [
+    ("can.bitrate", 0, "parameter 'can.bitrate' = 0: in 10000..1000000 bit/s"),   # the bus load divides by it
+    ("mit.reply_id", 0x800, "parameter 'mit.reply_id' = 2048: in 0..2047"),
+    ("cia402.heartbeat_ms", -100, "parameter 'cia402.heartbeat_ms' = -100: in 0..65535 ms"),
+    ("drive_timeout_ms", 70000, "parameter 'drive_timeout_ms' = 70000: in 0..60000 ms"),
+])
+def test_bridge_refuses_hardware_numbers_out_of_range_naming_them(in_process, name, value, expect):
+    a = in_process("cia402" if name.startswith("cia402") else "mit", **{name: value})
+    with pytest.raises(ValueError, match=re.escape(expect)):
+        a.start()

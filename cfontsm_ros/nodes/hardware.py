@@ -86,8 +86,12 @@ def declare_hardware(node) -> Hardware:
                       "the drives remove torque when no command came for this long, ms (0: they keep the last); "
                       "CiA 402: written to RPDO1's event timer 0x1400:05; MIT: the motors' own CAN timeout, "
                       "set with the vendor's tool (the emulator plays it)")
-    if not 0 <= drive_timeout <= 60000:
-        raise ValueError(f"parameter 'drive_timeout_ms' = {drive_timeout}: in 0..60000 ms")
+    for name, value, low, high, unit in (("can.bitrate", bitrate, 10_000, 1_000_000, " bit/s (classic CAN)"),
+                                         ("mit.reply_id", reply_id, 0, 0x7FF, " (an 11-bit id)"),
+                                         ("cia402.heartbeat_ms", heartbeat, 0, 0xFFFF, " ms (0x1017 is 16 bits)"),
+                                         ("drive_timeout_ms", drive_timeout, 0, 60000, " ms")):
+        if not low <= value <= high:
+            raise ValueError(f"parameter '{name}' = {value}: in {low}..{high}{unit}")
     if len(counts) != n or len(vel) != n or not all(c > 0 for c in counts) or not all(v > 0 for v in vel):
         raise ValueError("parameters 'cia402.counts_per_rev' and 'cia402.velocity_factor': one positive value per joint")
     return Hardware(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
