@@ -11,13 +11,15 @@ import os
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 
 def generate_launch_description():
     cfg = os.path.join(get_package_share_directory("cfontsm_ros"), "config")
-    hardware = PathJoinSubstitution([cfg, ["hardware_", LaunchConfiguration("protocol"), ".yaml"]])
+    # a list of substitutions is concatenated (PathJoinSubstitution takes one as a path
+    # component only since ros2/launch#838, 2025, which Jazzy may not have)
+    hardware = [os.path.join(cfg, "hardware_"), LaunchConfiguration("protocol"), ".yaml"]
     return LaunchDescription([
         DeclareLaunchArgument("protocol", default_value="mit"),
         DeclareLaunchArgument("feedback", default_value="link"),
