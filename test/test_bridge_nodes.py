@@ -465,3 +465,22 @@ def test_bridge_refuses_hardware_numbers_out_of_range_naming_them(in_process, na
     a = in_process("cia402" if name.startswith("cia402") else "mit", **{name: value})
     with pytest.raises(ValueError, match=re.escape(expect)):
         a.start()
+
+
+def test_the_nodes_of_one_process_run_on_the_last_ones_loop_settings():
+    """emulated_arm spins drive_emulator and bridge in one loop: a loop setting given to the
+    bridge (checklist step 6 names the bridge) applies, and the emulator's other one is named."""
+    import select
+
+    from cfontsm_ros.demo import start_node
+    proc = start_node("emulated_arm", [CFG / "hardware_mit.yaml"], ["bridge:cpu_dma_latency:=1000000"])
+    out, end = "", time.monotonic() + 30.0
+    try:
+        # the bridge holds it (root) or says it was refused: either way it is the bridge's value
+        while not re.search(r"\[bridge\].*(held at 1000000 µs|cpu_dma_latency 1000000)", out):
+            assert time.monotonic() < end and proc.poll() is None, out
+            if select.select([proc.stdout], [], [], 0.5)[0]:
+                out += proc.stdout.readline()
+    finally:
+        assert stop_node(proc) == 0
+    assert "[drive_emulator]: ['cpu_dma_latency'] are bridge's, [1000000]: one loop runs" in out, out

@@ -56,6 +56,14 @@ def publish_diagnostics(node, publisher, statuses) -> None:
 EXECUTORS = ("single", "events")
 
 
+LOOP_PARAMETERS = ("executor", "cpu_affinity", "middleware_priority", "thread_priority", "cpu_dma_latency")
+
+
+def _loop_value(node, name: str):
+    value = node.get_parameter(name).value
+    return list(value) if name == "cpu_affinity" else value
+
+
 def declare_loop_parameters(node, default: str = "events") -> None:
     """The loop's own parameters, read by :func:`run`: ``executor``, ``thread_priority``,
     ``middleware_priority``, ``cpu_affinity`` and ``cpu_dma_latency``."""
@@ -179,7 +187,9 @@ def run(node_factory, args=None) -> int:
     exception raised from it could land inside rclpy's message conversion and come out as
     some other error (seen: a RuntimeError from pybind11, exit 1).
     A node that cannot start (bad parameters or parameter file) exits 1 with the reason on stderr.
-    ``node_factory`` may return a list of nodes to spin in one process; they stop last first."""
+    ``node_factory`` may return a list of nodes to spin in one process: one loop runs them all,
+    with the last node's :data:`LOOP_PARAMETERS` (a warning names another's that differ), and
+    they stop last first. Whatever fails once the nodes exist, each node's ``safe_stop`` runs."""
     name = getattr(node_factory, "__name__", "node")
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -205,14 +215,21 @@ def run(node_factory, args=None) -> int:
     # full collection in the loop scans only what the loop made (tens of µs, not ~20 ms)
     gc.collect()
     gc.freeze()
-    executor = make_executor(nodes[0].get_parameter("executor").value)
-    set_cpu_affinity(nodes[0], nodes[0].get_parameter("cpu_affinity").value)
-    set_middleware_priority(nodes[0], nodes[0].get_parameter("middleware_priority").value)
-    set_thread_priority(nodes[0], nodes[0].get_parameter("thread_priority").value)
-    pm_qos = hold_cpu_dma_latency(nodes[0], nodes[0].get_parameter("cpu_dma_latency").value)
-    for node in nodes:
-        executor.add_node(node)
+    pm_qos = None
     try:
+        # one loop for the process: the last node's settings (emulated_arm: the bridge's)
+        main, loop = nodes[-1], {k: _loop_value(nodes[-1], k) for k in LOOP_PARAMETERS}
+        for other in nodes[:-1]:
+            if differ := [k for k in LOOP_PARAMETERS if _loop_value(other, k) != loop[k]]:
+                other.get_logger().warning(f"{differ} are {main.get_name()}'s, {[loop[k] for k in differ]}: "
+                                           "one loop runs the process's nodes")
+        executor = make_executor(loop["executor"])
+        set_cpu_affinity(main, loop["cpu_affinity"])
+        set_middleware_priority(main, loop["middleware_priority"])
+        set_thread_priority(main, loop["thread_priority"])
+        pm_qos = hold_cpu_dma_latency(main, loop["cpu_dma_latency"])
+        for node in nodes:
+            executor.add_node(node)
         while not stopping:  # wakes at least every 0.1 s, so a signal is seen with no traffic at all
             executor.spin_once(timeout_sec=0.1)
     finally:
