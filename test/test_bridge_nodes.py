@@ -484,3 +484,26 @@ def test_the_nodes_of_one_process_run_on_the_last_ones_loop_settings():
     finally:
         assert stop_node(proc) == 0
     assert "[drive_emulator]: ['cpu_dma_latency'] are bridge's, [1000000]: one loop runs" in out, out
+
+
+def test_a_silent_drive_on_a_device_clock_is_not_published_as_fresh(in_process):
+    """An interface whose frame timestamps are a device's clock (not this host's): the bridge
+    stamps joint_states with the newest feedback's arrival, so silent drives' last sample ages."""
+    a = in_process("mit")
+    node = a.start()
+    node._pub = Published()
+    poll = node.drives.poll
+
+    def device_clock(now):
+        poll(now)
+        node.drives.stamp = 1234.5 if math.isfinite(node.drives.stamp) else node.drives.stamp  # s since power-up
+
+    node.drives.poll = device_clock
+    a.run(0.1)
+    stamp = node._pub.sent[-1].header.stamp
+    assert abs(time.time() - (stamp.sec + 1e-9 * stamp.nanosec)) < 0.05
+    a._stop.set()                          # the drives fall silent
+    a._thread.join(2.0)
+    a.run(0.3)
+    stamp = node._pub.sent[-1].header.stamp
+    assert time.time() - (stamp.sec + 1e-9 * stamp.nanosec) > 0.25

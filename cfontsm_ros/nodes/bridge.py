@@ -15,6 +15,7 @@ import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import JointState
@@ -180,10 +181,11 @@ class BridgeNode(Node):
             self._logged_mode = b.mode
         if math.isfinite(s.stamp):
             m = self._msg
-            wall = time.time()
-            # the bus time of the sample when it is plausible (same clock), else now
-            m.header.stamp = (Time(nanoseconds=int(s.stamp * 1e9)).to_msg()
-                              if abs(wall - s.stamp) < 0.5 else ros_now.to_msg())
+            # the bus time of the sample when it is plausible (the same clock), else when the
+            # newest feedback arrived (a device clock): never now, or a silent drive's last
+            # sample would go out as fresh
+            m.header.stamp = (Time(nanoseconds=int(s.stamp * 1e9)) if abs(time.time() - s.stamp) < 0.5 else
+                              ros_now - Duration(seconds=now - float(self.drives.received_at.max()))).to_msg()
             m.position, m.velocity, m.effort = s.q.tolist(), s.dq.tolist(), s.tau.tolist()
             self._pub.publish(m)
         self._stats.tick(start, ready, time.perf_counter())
