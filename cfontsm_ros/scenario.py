@@ -45,6 +45,13 @@ def _float(value, key: str) -> float:
         raise ValueError(f"{key} must be a number, got {value!r}") from None
 
 
+def _whole(value, key: str) -> int:
+    """``value`` as an int (3 or 3.0); else a ValueError naming ``key`` (``sensors.seed``)."""
+    if isinstance(value, bool) or not (isinstance(value, int) or isinstance(value, float) and value.is_integer()):
+        raise ValueError(f"{key} must be a whole number, got {value!r}")
+    return int(value)
+
+
 @dataclass
 class Scenario:
     name: str
@@ -145,14 +152,15 @@ class Scenario:
     def make_actuator(self) -> Actuator:
         a = self.plant.get("actuator") or {}
         return Actuator(self.torque_limit, a.get("mode", "none"),
-                        _float(a.get("lag_s", 0.0), "plant.actuator.lag_s"), a.get("delay_steps", 1))
+                        _float(a.get("lag_s", 0.0), "plant.actuator.lag_s"),
+                        _whole(a.get("delay_steps", 1), "plant.actuator.delay_steps"))
 
     def make_encoder(self) -> Encoder:
         s = self.sensors
         deg = {k: _float(s.get(k, d), f"sensors.{k}") for k, d in (("encoder_resolution_deg", 0.009),
                                                                    ("noise_std_deg", 0.0))}
         return Encoder(2, np.deg2rad(deg["encoder_resolution_deg"]), np.deg2rad(deg["noise_std_deg"]),
-                       int(s.get("seed", 0)))
+                       _whole(s.get("seed", 0), "sensors.seed"))
 
     def make_reference(self):
         r = dict(self.reference) or {"type": "sinusoids",
