@@ -6,9 +6,12 @@ import signal
 
 import pytest
 
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
-os.environ["CFONTSM_DOMAIN_ID"] = os.environ["ROS_DOMAIN_ID"]  # the nodes the tests start use it too
+from cfontsm_ros.demo import ros_env
+
+# Loopback, and a domain of this run's own for the tests' nodes and the nodes they start:
+# CFONTSM_DOMAIN_ID if set (.ci/run sets one), else a random one, never the ROS_DOMAIN_ID
+# exported in the shell, which on the arm's computer may be the live arm's.
+ros_env()
 
 
 @pytest.fixture(scope="module")

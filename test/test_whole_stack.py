@@ -79,3 +79,17 @@ def test_the_nodes_started_never_join_the_shells_domain(monkeypatch):
         assert d.ros_env()["ROS_DOMAIN_ID"] == env["ROS_DOMAIN_ID"]  # kept for the process
     monkeypatch.setenv("CFONTSM_DOMAIN_ID", "7")
     assert d.ros_env()["ROS_DOMAIN_ID"] == "7"
+
+
+def test_the_tests_never_join_the_shells_domain():
+    """pytest run from a shell on the arm's computer: the tests' own nodes, and those they
+    start, take a domain of their own too (test/conftest.py)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+    env = {k: v for k, v in os.environ.items() if k != "CFONTSM_DOMAIN_ID"} | {"ROS_DOMAIN_ID": "42"}
+    probe = "import conftest, os; print(os.environ['ROS_DOMAIN_ID'], os.environ['CFONTSM_DOMAIN_ID'])"
+    for _ in range(5):
+        out = subprocess.run([sys.executable, "-c", probe], cwd=Path(__file__).parent, env=env,
+                             capture_output=True, text=True, check=True).stdout.split()
+        assert out[0] != "42" and out[0] == out[1], out
