@@ -51,6 +51,7 @@ def rig(request):
     made = []
 
     def make(protocol, **kw):
+        kw.setdefault("feedback_timeout", 0.5)  # a stall of this machine is no fault but where timed
         made.append(Rig(protocol, **kw))
         return made[-1]
 
@@ -129,21 +130,25 @@ def _assert_safe(r, cause_part, answering=True):
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_drive_silent_faults_within_the_feedback_timeout(rig, protocol):
-    r = rig(protocol, faults=Faults(silent_at=0.6))
+    r = rig(protocol, faults=Faults(silent_at=0.6), feedback_timeout=0.05)
     r.enable()
     r.run(1.0, tau=[0.5, 0.0], until=lambda b: r.emu.silent)
-    took = r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
-    assert took < 0.05 + 0.25      # the timeout plus a stall of this shared machine
-    _assert_safe(r, "no feedback" if protocol == "mit" else "", answering=False)
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    b = r.bridge
+    if "bridge cycle" not in b.cause:  # else this machine stalled the cycle first: a fault too
+        # on the first cycle past the timeout, by the bridge's own clock: the one before was not
+        age = float(re.search(r"no feedback from drive \d+ \(joint\d\) for ([\d.]+) ms \(limit 50 ms\)",
+                              b.cause).group(1)) * 1e-3
+        assert age - b._gap <= 0.05, (b.cause, b._gap)
+    _assert_safe(r, "", answering=False)
 
 
 def _stall_master(r, seconds):
-    """The bridge is not cycled, as when its process stalls; the emulated drives run on.
-    Returns how long the drives took to remove torque (or ``seconds``)."""
+    """The bridge is not cycled, as when its process stalls; the emulated drives run on, for
+    ``seconds`` or until they removed torque."""
     t0 = time.monotonic()
     while r.emu.tau_motor.any() and time.monotonic() - t0 < seconds:
         time.sleep(0.002)
-    return time.monotonic() - t0
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
@@ -153,16 +158,19 @@ def test_a_stalled_master_leaves_no_torque_held(rig, protocol):
     held = rig(protocol)
     held.enable()
     held.run(0.1, tau=[2.0, -1.0])
-    assert _stall_master(held, 0.3) >= 0.3 and np.abs(held.emu.tau_motor).min() > 0.1
+    _stall_master(held, 0.3)
+    assert np.abs(held.emu.tau_motor).min() > 0.1 and held.emu.timeouts == 0
     r = rig(protocol, drive_timeout_ms=100)
     if protocol == "cia402":
         assert [node.sdo[0x1400][5].raw for node in r.emu.nodes] == [100, 100]  # written at start-up
     r.enable()
     r.run(0.1, tau=[2.0, -1.0])
     assert np.abs(r.emu.tau_motor).min() > 0.1
-    took = _stall_master(r, 2.0)
-    assert not r.emu.tau_motor.any() and 0.08 < took < 0.1 + 0.3, took  # + a stall of this machine
-    assert r.emu.timeouts == 2
+    _stall_master(r, 2.0)
+    # each drive's own clock, from its newest command: never sooner than the deadline (the
+    # 2 s stall bounds a late one; a stall of the emulator's thread makes it later)
+    assert not r.emu.tau_motor.any() and r.emu.timeouts == 2 and 0.1 <= r.emu.timeout_after < 0.5, \
+        r.emu.timeout_after
     r.run(0.5, tau=[2.0, -1.0], until=_until_fault)
     _assert_safe(r, "", answering=protocol == "cia402")
     assert "bridge cycle" in r.bridge.cause or "EMCY 0x8250" in r.bridge.cause, r.bridge.cause  # its late cycle
@@ -356,7 +364,7 @@ def test_cia402_start_up_zeroes_the_torque_offset_and_checks_the_mode(monkeypatc
 
 
 def test_a_late_cycle_while_disabled_is_no_fault(rig):
-    r = rig("mit")
+    r = rig("mit", feedback_timeout=0.05)
     r.run(0.05)
     time.sleep(0.12)                                 # stalls with the drives disabled
     r.run(0.05)
@@ -365,7 +373,7 @@ def test_a_late_cycle_while_disabled_is_no_fault(rig):
 
 
 def test_a_late_bridge_cycle_is_named_as_such(rig):
-    r = rig("mit")
+    r = rig("mit", feedback_timeout=0.05)
     r.enable()
     time.sleep(0.12)                                 # the bridge itself stalls
     r.run(0.01, tau=[0.5, 0.0])

@@ -132,19 +132,18 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
         hold_torque(rec, [1.5, -0.8], 0.05)
     assert np.abs(rec.plant[-1].effort).min() > 0.5, rec.plant[-1].effort
     zero = 0.006    # MIT's nearest code to zero, times the ratio
-    t_stop = time.time()
     os.kill(bridge.pid, signal.SIGSTOP)
     try:
         rec.plant.clear()
         assert rec.spin_for(5.0, until=lambda: rec.plant and np.allclose(rec.plant[-1].effort, 0.0, atol=zero))
-        m = next(m for m in rec.plant if np.allclose(m.effort, 0.0, atol=zero))
-        took = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec - t_stop
     finally:
         os.kill(bridge.pid, signal.SIGCONT)
-    assert took < 0.5 + 1.0, took   # + a websocket stall on this shared machine
     rec.diagnostics.pop("drive_emulator: drives", None)
     assert rec.spin_for(3.0, until=lambda: "drive_emulator: drives" in rec.diagnostics)
-    assert int(rec.diagnostics["drive_emulator: drives"]["watchdog_timeouts"]) >= 1
+    d = rec.diagnostics["drive_emulator: drives"]
+    # timed by the drives from the newest command they got (frames the relay still held when
+    # the bridge stopped arrive later): not sooner than the deadline, nor much later
+    assert int(d["watchdog_timeouts"]) >= 1 and 500 <= float(d["watchdog_after_ms"]) < 500 + 1000, d
     # back, the bridge faults: its cycle came later than the drives' timeout
     assert rec.spin_for(3.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
     if protocol == "cia402":        # and it heard the drive's EMCY
@@ -227,11 +226,12 @@ class InProcess:
         channel = uuid.uuid4().hex
         self.emu_bus = can.Bus(interface="virtual", channel=channel)
         self.emu = DriveEmulator(self.emu_bus, protocol, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
-                                 reference_arm(), rated_torque_mnm=[2000, 2000], mit_can_timeout=0.1)
+                                 reference_arm(), rated_torque_mnm=[2000, 2000], mit_can_timeout=2.0)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
         self._thread.start()
-        params = {"protocol": protocol, "can.interface": "virtual", "can.channel": channel,
+        # timeouts over a stall of this machine (150 ms seen): no test here is about them
+        params = {"protocol": protocol, "can.interface": "virtual", "can.channel": channel, "drive_timeout_ms": 2000,
                   "torque_limit": [2.0, 2.0], "feedback_timeout": 0.5, "command_timeout": 0.5, **params}
         self.overrides = [Parameter(k, value=v) for k, v in params.items()]
         self.node = None
@@ -257,8 +257,11 @@ class InProcess:
         self.run(0.1)
         r = self.node._on_enable(SetBool.Request(data=True), SetBool.Response())
         assert r.success, r.message
-        self.run(0.3, tau=[0.5, 0.5])
+        end = time.monotonic() + 3.0
+        while not all(self.node.drives.enabled()) and time.monotonic() < end:
+            self.run(0.01, tau=[0.5, 0.5])
         assert all(self.node.drives.enabled()), [self.node.drives.state(i) for i in range(2)]
+        self.run(0.05, tau=[0.5, 0.5])
 
     def close(self):
         if self.node is not None:

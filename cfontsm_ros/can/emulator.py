@@ -84,6 +84,7 @@ class DriveEmulator:
         self._deadline = [float(mit_can_timeout) if protocol == "mit" else 0.0] * n
         self._cmd_at = [0.0] * n          # now() of the newest command per drive
         self.timeouts = 0                 # times a drive's watchdog removed torque
+        self.timeout_after = math.nan     # s from that drive's newest command to the latest of them
         if protocol == "mit":
             self.ranges = list(mit_ranges or [mit.MitRanges()] * n)
             self.reply_id = mit_reply_id
@@ -223,11 +224,11 @@ class DriveEmulator:
                 continue
             if self.protocol == "mit":
                 if self._motor_mode[i] and self.tau_motor[i] != 0.0:
-                    self.timeouts += 1
+                    self.timeouts, self.timeout_after = self.timeouts + 1, t - self._cmd_at[i]
                     self.tau_motor[i] = 0.0
             # only in operation enabled; in NMT pre-operational PDOs and their deadline do not apply
             elif self._state[i] is State.OPERATION_ENABLED and self.nmt(i) == "OPERATIONAL":
-                self.timeouts += 1
+                self.timeouts, self.timeout_after = self.timeouts + 1, t - self._cmd_at[i]
                 self._state[i] = State.FAULT
                 self.tau_motor[i] = 0.0
                 if not self.silent:  # a drive cut off the bus faults all the same, unheard
