@@ -190,6 +190,9 @@ def test_signals_in_each_mode_end_with_zero_torque(rec, nodes, sig, mode):
     assert last_cmd(rec) == [0.0, 0.0]
 
 
+STALL_SLACK = ["drive_timeout_ms:=2000", "bridge:feedback_timeout:=1.0", "cia402.heartbeat_ms:=500"]
+
+
 @pytest.mark.parametrize("fault,expect", [
     ("fault.drop_fraction:=0.1", "running"),
     ("fault.malformed_hz:=200.0", "running"),
@@ -197,8 +200,10 @@ def test_signals_in_each_mode_end_with_zero_torque(rec, nodes, sig, mode):
     ("fault.fault_at:=12.0", "fault"),
 ], ids=["drop", "malformed", "silent", "fault_at"])  # the README's fault matrix names them so
 def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
-    """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled."""
-    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, "bridge:feedback_timeout:=0.1"])
+    """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled. Its timeouts
+    are over a stall of this machine (150 ms seen), which would fault a row expecting "running"
+    and come before a row's own cause; the silent drive still faults, a second later."""
+    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     ok, why = rec.enable(True, node="bridge")
@@ -211,6 +216,8 @@ def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
     assert d["mode"] == expect, d
     if "malformed" in fault:
         assert int(d["unexpected_frames"]) > 100, d
+    if "drop" in fault:  # frames were dropped indeed
+        assert sum(int(v["cycles_missed"]) for k, v in rec.diagnostics.items() if k.startswith("bridge: drive")) > 0
     if "silent" in fault:
         assert "no feedback" in d["cause"] or "heartbeat" in d["cause"], d
     if "fault_at" in fault:
@@ -228,7 +235,7 @@ def test_can_bus_error_frame_faults_the_bridge(rec):
     import can
 
     from cfontsm_ros.demo import start_hardware
-    procs = start_hardware("mit", ["bridge:feedback_timeout:=0.2"])
+    procs = start_hardware("mit", STALL_SLACK, STALL_SLACK)  # else a stall fault could come first
     try:
         clear(rec)
         wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
