@@ -26,9 +26,12 @@ def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
     rec.spin_for(8.0)
     res = analyse(rec.decode(), t_from=4.0)
     assert max(res["rmse"]) < 0.02, res["rmse"]            # rad; the reference swings 0.5 rad
-    assert 500 < res["command_rate_hz"] < 1100, res["command_rate_hz"]
     d = diag(rec)
     assert d["mode"] == "running" and d["level"] in (0, 1), d
+    # the loop's rate by its own count; the recorder (best effort, depth 1, three 1 kHz topics in
+    # Python) drops messages under load, so what it received is only a sanity check
+    assert 500 < float(d["rate_hz"]) < 1100, d
+    assert res["command_rate_hz"] > 200, res["command_rate_hz"]
     cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
     assert np.isfinite(cmds).all() and np.abs(cmds).max() > 0.1
 
@@ -37,12 +40,13 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     plant, _ = start_loop(rec, nodes)
     rec.spin_for(1.0)
     rec.decode()
-    t_stop = time.time()  # ROS (system) time, as the commands' stamps
     os.kill(plant.pid, signal.SIGSTOP)
+    t_stop = time.time()  # ROS (system) time, as the stamps; read after the stop, never before it
     wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 5.0, "zero torque after SIGSTOP")
     after = [(s - t_stop, v) for s, _, v in rec.data["motor_torque_cmd"] if s > t_stop]
     # No torque from a state older than state_timeout (50 ms): the plant's last state is
-    # stamped before t_stop, so every later command is zero.
+    # stamped before t_stop (its stamps never run ahead of the clock), so every command
+    # stamped 50 ms after t_stop is zero.
     assert all(v == [0.0, 0.0] for t, v in after if t > 0.05), after[-5:]
     # The first zero command normally comes at 50 ms. A frozen plant can also hold the
     # controller inside its publish for up to 1 s (Fast DDS shared-memory health check, see
@@ -327,13 +331,20 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
     nodes("sim_plant", [CFG / "sim_plant.yaml"])
     pub = rec.node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
 
-    def applied_after(cmd, age=0.0):
-        """Send ``cmd`` for 0.4 s; the torque the plant reports applied afterwards."""
-        for _ in range(40):
+    def applied_after(cmd, age=0.0, why=""):
+        """Send ``cmd`` for 0.4 s, and on until the plant's diagnostics came, which must give
+        ``why`` as the command's issue (the plant saw it; a command it dropped unseen would leave
+        the last good one, which goes stale too); the torque the plant reports applied then."""
+        rec.diagnostics.pop("sim_plant: plant", None)
+        end = time.monotonic() + 5.0
+        for i in range(500):
+            if i >= 40 and "sim_plant: plant" in rec.diagnostics or time.monotonic() > end:
+                break
             msg = JointState(**cmd)
             msg.header.stamp = (rec.node.get_clock().now() - Duration(nanoseconds=int(age * 1e9))).to_msg()
             pub.publish(msg)
             rec.spin_for(0.01)
+        assert why in rec.diagnostics.get("sim_plant: plant", {}).get("command", "no diagnostics"), (cmd, why)
         rec.decode()
         return rec.applied
 
@@ -343,14 +354,14 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
         # a node of an earlier test still shutting down must not command this plant
         wait_for(rec, lambda: rec.node.count_publishers("motor_torque_cmd") == 1, 15, "only this test commanding")
         good = dict(name=["joint2", "joint1"], effort=[0.5, 1.0])
-        assert applied_after(good) == [1.0, 0.5]  # matched by name
-        for bad in (dict(good, effort=[math.nan, 1.0]), dict(good, name=["joint2", "wrist"]),
-                    dict(good, effort=[1.0]), dict(name=["joint2", "joint1", "wrist"], effort=[0.5, 1.0, 2.0])):
-            assert applied_after(bad) == [0.0, 0.0], bad
-        assert applied_after(good, age=0.5) == [0.0, 0.0]  # 500 ms old: stale
-        assert "old" in diag(rec, "sim_plant: plant")["command"]
-        assert applied_after(good, age=-30.0) == [0.0, 0.0]  # 30 s ahead: never stale, refused
-        assert "in the future" in diag(rec, "sim_plant: plant")["command"]
+        assert applied_after(good, why="fresh") == [1.0, 0.5]  # matched by name
+        for bad, why in ((dict(good, effort=[math.nan, 1.0]), "non-finite command"),
+                         (dict(good, name=["joint2", "wrist"]), "joint(s) ['joint1'] missing"),
+                         (dict(good, effort=[1.0]), "2 names but 1 efforts"),
+                         (dict(name=["joint2", "joint1", "wrist"], effort=[0.5, 1.0, 2.0]), "unknown joint(s) ['wrist']")):
+            assert applied_after(bad, why=why) == [0.0, 0.0], bad
+        assert applied_after(good, age=0.5, why="ms old") == [0.0, 0.0]  # 500 ms old: stale
+        assert applied_after(good, age=-30.0, why="in the future") == [0.0, 0.0]  # 30 s ahead: never stale, refused
     finally:
         rec.node.destroy_publisher(pub)
 

@@ -27,7 +27,10 @@ def test_whole_stack_tracks_the_reference(protocol):
     assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
     assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
     assert max(s["rmse"]) < 0.05, s["rmse"]             # rad; the reference swings +-0.5 rad
-    assert s["command_rate_hz"] > 500
+    # the loop's rate by the controller's own count; the recorder (best effort, depth 1, three
+    # 1 kHz topics in Python) drops messages under load, so what it received is only a sanity check
+    assert 500 < float(s["controller_diagnostics"]["rate_hz"]) < 1100, s["controller_diagnostics"]
+    assert s["command_rate_hz"] > 200
 
 
 def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
