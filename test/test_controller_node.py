@@ -3,6 +3,7 @@ states, trajectories and parameter sets do to its mode and its commands. No othe
 the command publisher is replaced by a list (the topic-level tests are in test_nodes.py)."""
 
 import os
+import re
 import time
 
 import pytest
@@ -159,3 +160,28 @@ def test_trajectories_with_unknown_joints_or_too_many_points_are_rejected(contro
         assert node._reference is before
     node._on_trajectory(trajectory(["joint2", "joint1"], [[0.1, -1.5]] * 10))
     assert isinstance(node._reference, Spline)
+
+
+@pytest.mark.parametrize("body,name", [
+    ("state_timeout: soon", "state_timeout"),              # wrong type
+    ("cfontsm:\n      k1: [-5.0, 1.0]", "cfontsm.k1"),      # out of range
+    ("thread_priority: 100", "thread_priority"),           # out of range
+])
+def test_a_bad_parameter_file_stops_the_node_before_anything_is_published(tmp_path, monkeypatch, body, name):
+    """What test_fault_matrix checks over the topic, where a short-lived publisher may go
+    unheard: here every publish of the process is seen."""
+    import rclpy
+    from rclpy.publisher import Publisher
+
+    from cfontsm_ros.nodes.controller import ControllerNode
+    sent = []
+    monkeypatch.setattr(Publisher, "publish", lambda self, msg: sent.append(self.topic_name))
+    f = tmp_path / "bad.yaml"
+    f.write_text(f"controller:\n  ros__parameters:\n    autostart: true\n    {body}\n")
+    rclpy.init(args=["--ros-args", "--params-file", str(f)])  # alone: see the README on two files
+    try:
+        with pytest.raises(Exception, match=re.escape(name)):
+            ControllerNode()
+    finally:
+        rclpy.try_shutdown()
+    assert "/motor_torque_cmd" not in sent, sent
