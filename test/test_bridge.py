@@ -179,7 +179,7 @@ def test_a_stalled_master_leaves_no_torque_held(rig, protocol):
     assert r.bridge.reset_fault()[0]
     r.run(0.1)
     r.enable()
-    r.run(0.05, tau=[2.0, -1.0])
+    r.run(2.0, tau=[2.0, -1.0], until=lambda b: np.abs(r.emu.tau_motor).min() > 0.1)
     assert r.bridge.mode is Mode.RUNNING and np.abs(r.emu.tau_motor).min() > 0.1
 
 
@@ -270,7 +270,12 @@ def test_stop_leaves_the_drives_disabled(rig, protocol):
     r.enable()
     r.run(0.05, tau=[0.5, 0.0])
     r.bridge.stop()
-    time.sleep(0.05)
+    end = time.monotonic() + 2.0  # the emulator's thread takes the frames when it runs next
+    while r.emu.tau_motor.any() or any(r.emu._motor_mode if protocol == "mit" else
+                                       (s is not cia402.State.SWITCH_ON_DISABLED for s in r.emu._state)):
+        if time.monotonic() > end:
+            break
+        time.sleep(0.005)
     if protocol == "mit":
         assert r.emu._motor_mode == [False, False]
     else:
@@ -439,7 +444,7 @@ def test_no_torque_to_any_drive_until_every_drive_is_enabled(rig, protocol):
     assert "until every drive is enabled (7:" in r.bridge.command_issue
     assert np.abs(r.emu.tau_motor).max() < 0.01, r.emu.tau_motor   # MIT: the nearest code to 0
     r.drives.enabled = enabled
-    r.run(0.05, tau=[2.0, -1.0])
+    r.run(2.0, tau=[2.0, -1.0], until=lambda b: np.abs(r.emu.tau_motor).min() > 0.1)
     assert np.abs(r.emu.tau_motor).min() > 0.1, r.emu.tau_motor
 
 
