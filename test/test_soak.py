@@ -42,4 +42,5 @@ def test_short_soak_reports_every_figure(stack, tmp_path):
     for name, mib in r["rss_mib"]["end"].items():
         assert 20 < mib < 1000, (name, mib)
     assert all(v > 0 for v in r["compute_first_us"] + r["compute_last_us"]), r
-    assert all(0 < v < 50 for v in r["latency_first_ms"] + r["latency_last_ms"]), r  # ms, the state timeout
+    # ms: under the state timeout given (--timeout 0.5), past which the input is a fault, not a torque
+    assert all(0 < v < 500 for v in r["latency_first_ms"] + r["latency_last_ms"]), r
