@@ -54,7 +54,7 @@ def _writable(option: str, path, directory: bool = False) -> None:
     """Fail before the computing, not after, if ``path`` cannot be written: a file needs a
     writable directory to go in; a directory (made with its parents when written) a writable
     nearest existing ancestor."""
-    if path is None:
+    if not path:  # none, or (demo --out "") no plots
         return
     d = Path(path).absolute()
     if directory:
@@ -72,11 +72,18 @@ def _writable(option: str, path, directory: bool = False) -> None:
         raise ValueError(f"{option} {path}: {d} is not writable")
 
 
+def _out_dir(path) -> None:
+    """``--out``, checked and made now (it would be anyway), so ``--json`` may go in it."""
+    _writable("--out", path, directory=True)
+    if path:
+        Path(path).mkdir(parents=True, exist_ok=True)
+
+
 def _compare(args) -> int:
     from .compare import compare
 
     scenarios = _inputs(args)
-    _writable("--out", args.out, directory=True)
+    _out_dir(args.out)
     _writable("--json", args.json)
     result = compare(scenarios, _kinds(args.controllers), args.gains, args.out)
     if args.json:
@@ -114,7 +121,7 @@ def _demo(args) -> int:
 
     if args.domain_id is not None:  # else ros_env() takes one of its own, never this shell's
         os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
-    _writable("--out", args.out, directory=True)
+    _out_dir(args.out)
     _writable("--json", args.json)
     if args.record and Path(args.record).exists():
         raise ValueError(f"--record {args.record}: exists (a bag goes into a new directory)")

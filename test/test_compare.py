@@ -87,7 +87,8 @@ def test_compare_command_json_csv_plots(tmp_path):
     doc = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
     doc.update(name="short", duration=2.0, metrics_window=[1.0, 2.0])
     sc.write_text(yaml.safe_dump(doc))
-    out, js = tmp_path / "out", tmp_path / "r.json"
+    out = tmp_path / "out"
+    js = out / "r.json"  # in --out, which does not exist yet (the README's command)
     p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "compare", "--scenario", str(sc),
                         "--controllers", "cfontsm,pid", "--out", str(out), "--json", str(js)],
                        capture_output=True, text=True, timeout=600)
@@ -197,6 +198,8 @@ YAML_ERROR = "expected the node content, but found '<stream end>' (while parsing
     (["compare", "--scenario", "{bad}"], "{bad}: line 3, column 1: " + YAML_ERROR),
     (["compare", "--scenario", "{sc}", "--gains", "{bad}"], "{bad}: line 3, column 1: " + YAML_ERROR),
     (["compare", "--scenario", "{sc}", "--json", "{tmp}/no/r.json"], "--json {tmp}/no/r.json: no directory {tmp}/no"),
+    (["compare", "--scenario", "{sc}", "--out", "{tmp}/o", "--json", "{tmp}/o/no/r.json"],
+     "--json {tmp}/o/no/r.json: no directory {tmp}/o/no"),
     (["compare", "--scenario", "{sc}", "--out", "{sc}/plots"], "--out {sc}/plots: {sc} is not a directory"),
     (["tune", "--controller", "pid", "--scenario", "{sc}", "--budget", "4", "--out", "{tmp}/no/g.yaml"],
      "--out {tmp}/no/g.yaml: no directory {tmp}/no"),
