@@ -41,10 +41,11 @@ def diag(rec, name="controller: loop"):
     return rec.diagnostics[name]
 
 
-def start_loop(rec, nodes, run=True, state_timeout=0.05):
-    """sim_plant and controller up, joint states flowing, the controller enabled if ``run``."""
+def start_loop(rec, nodes, run=True, state_timeout=0.5):
+    """sim_plant and controller up, joint states flowing, the controller enabled if ``run``.
+    ``state_timeout`` 0.5 s: this shared 2-core machine stalls processes for 50-65 ms now and
+    then, a fault that is not these tests' subject; tests of a stale state give theirs."""
     plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    # 50 ms: this shared 2-core machine can stall a process for over 20 ms
     ctrl = nodes("controller", [CFG / "controller.yaml"], [f"state_timeout:={state_timeout}"])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")

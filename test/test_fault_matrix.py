@@ -17,7 +17,7 @@ from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop,
 
 
 def test_plant_stopped_100_ms_then_continued(rec, nodes):
-    plant, _ = start_loop(rec, nodes)          # controller state_timeout 50 ms
+    plant, _ = start_loop(rec, nodes, state_timeout=0.08)  # under the stop, over a stall (65 ms seen)
     rec.spin_for(1.0)
     os.kill(plant.pid, signal.SIGSTOP)
     time.sleep(0.1)

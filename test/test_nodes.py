@@ -21,7 +21,7 @@ from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop,
 
 
 def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
-    start_loop(rec, nodes, state_timeout=0.5)  # about tracking: a stall's fault is other tests' (CI saw 50.8 ms)
+    start_loop(rec, nodes)  # 0.5 s state timeout: about tracking, a stall's fault is other tests' (CI saw 50.8 ms)
     clear(rec)
     rec.spin_for(8.0)
     res = analyse(rec.decode(), t_from=4.0)
@@ -37,7 +37,7 @@ def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
 
 
 def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
-    plant, _ = start_loop(rec, nodes)
+    plant, _ = start_loop(rec, nodes, state_timeout=0.05)
     rec.spin_for(1.0)
     rec.decode()
     os.kill(plant.pid, signal.SIGSTOP)
@@ -59,6 +59,8 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     os.kill(plant.pid, signal.SIGCONT)
     rec.spin_for(1.0)
     assert diag(rec)["mode"] == "fault"  # stays in fault until enabled again
+    # what follows is the recovery, not the 50 ms: a stall of this machine must not fault it
+    assert set_params(rec, {"state_timeout": 0.5})[0][0].successful
     enable(rec)
     rec.spin_for(1.0)
     assert diag(rec)["mode"] == "running"
