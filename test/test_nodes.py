@@ -42,7 +42,8 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     rec.decode()
     os.kill(plant.pid, signal.SIGSTOP)
     t_stop = time.time()  # ROS (system) time, as the stamps; read after the stop, never before it
-    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 5.0, "zero torque after SIGSTOP")
+    wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0] and rec.data["motor_torque_cmd"][-1][0] > t_stop, 5.0,
+             "zero torque after SIGSTOP")  # stamped after t_stop: a stall before it can fault sooner
     after = [(s - t_stop, v) for s, _, v in rec.data["motor_torque_cmd"] if s > t_stop]
     # No torque from a state older than state_timeout (50 ms): the plant's last state is
     # stamped before t_stop (its stamps never run ahead of the clock), so every command
