@@ -29,7 +29,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-can</exec_depend>
   <exec_depend>canopen-pip</exec_depend>
-  <!-- rosbags and python-can-remote have no rosdep key: pip installs them (see the README) -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- python-can-remote (the websocket relay of a virtual CAN bus, for the emulated drives in
+       another process) has no rosdep key: pip installs it (see the README) -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -31,7 +31,7 @@ setup(
         (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
     ],
-    install_requires=["setuptools", "numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
+    install_requires=["numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
                       "python-can>=4.3", "python-can-remote>=0.3", "canopen>=2.3", "rosbags>=0.10"],
     extras_require={
         "ros": ROS,
@@ -39,7 +39,7 @@ setup(
     },
     zip_safe=True,
     entry_points={"console_scripts": [
-        "cfontsm = cfontsm_ros.cli:main",
+        "cfontsm = cfontsm_ros.tools.cli:main",
         "controller = cfontsm_ros.nodes.controller:main",
         "sim_plant = cfontsm_ros.nodes.sim_plant:main",
         "bridge = cfontsm_ros.nodes.bridge:main",

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from cfontsm_ros.can.bus_load import CycleLoad
-from cfontsm_ros.can.loopback import VirtualArm
+from cfontsm_ros.emulation.loopback import VirtualArm
 
 BITRATE = 1_000_000
 N = 2  # drives
@@ -42,7 +42,8 @@ def main():
     loads = {}
     for proto, frames in layouts(N).items():
         c = loads[proto] = CycleLoad(frames, BITRATE)
-        print(f"{proto:<8} {len(frames):>6} {c.bits:>5} {c.bits_best_case:>13} {c.load(args.rate):>6.1%} {c.max_rate_hz:>11.0f}")
+        print(f"{proto:<8} {len(frames):>6} {c.bits:>5} {c.bits_best_case:>13} {c.load(args.rate):>6.1%}"
+              f" {c.max_rate_hz:>11.0f}")
     print("(heartbeats add 2 x 55 bits per 100 ms to cia402: 0.1 %)")
 
     print(f"\nbridge cycle against emulated drives, {args.cycles} cycles at {args.rate:g} Hz")
@@ -61,7 +62,7 @@ def main():
             wall, cpu = [], []
             bits0, tau = arm.drives.bits, np.array([0.2, 0.1])
             t_next = time.monotonic()
-            for k in range(args.cycles):
+            for _ in range(args.cycles):
                 t_next += period
                 w0, c0 = time.perf_counter_ns(), time.thread_time_ns()
                 b.cycle(time.monotonic(), tau)

@@ -15,8 +15,8 @@ import numpy as np
 
 from cfontsm_ros.config import controller_gains
 from cfontsm_ros.control import CONTROLLERS, make_controller
+from cfontsm_ros.control.trajectory import Sinusoid
 from cfontsm_ros.plant import RigidArmPlant
-from cfontsm_ros.trajectory import Sinusoid
 
 
 def main():

@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 import copy
 
-from cfontsm_ros.compare import run_one
-from cfontsm_ros.scenario import Scenario
+from cfontsm_ros.offline.compare import run_one
+from cfontsm_ros.offline.scenario import Scenario
 
 
 def main():

@@ -44,8 +44,8 @@ def run(make_op, x, checkpoints, block=4000, short=1000):
     clock = time.perf_counter_ns
     k = 0
     for c in checkpoints:
-        for k in range(k, c):
-            y[k] = op.step(x[k])
+        for j in range(k, c):
+            y[j] = op.step(x[j])
         k = c
         ref = make_op()
         for xi in x[max(0, c - short):c]:
@@ -59,8 +59,8 @@ def run(make_op, x, checkpoints, block=4000, short=1000):
             ns[i] = t1 - t0, clock() - t1
             k += 1
         timings[c] = ns / 1e3
-    for k in range(k, len(x)):
-        y[k] = op.step(x[k])
+    for j in range(k, len(x)):
+        y[j] = op.step(x[j])
     return y, timings
 
 

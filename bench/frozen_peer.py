@@ -29,7 +29,8 @@ import numpy as np
 from std_srvs.srv import Trigger
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import PLANT_STATUS, Recorder, enable_nodes, ros_env, start_node, stop_node
+from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
+from cfontsm_ros.tools.processes import ros_env, start_node, stop_node
 
 
 def main():
@@ -52,7 +53,7 @@ def main():
         ctrl = start_node("controller", [cfg / "controller.yaml"], timeout)
         peer, loop = ctrl, arm
         frozen, topic, nodes = ctrl, "joint_states", ["bridge", "controller"]
-    rec = Recorder()
+    rec = Observer()
     gaps = []
     try:
         rec.spin_for(3.0)

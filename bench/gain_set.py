@@ -26,14 +26,8 @@ import numpy as np
 
 from cfontsm_ros.config import config_dir, controller_gains
 from cfontsm_ros.control import make_controller
-from cfontsm_ros.demo import (
-    PLANT_STATUS,
-    Recorder,
-    enable_nodes,
-    ros_env,
-    start_node,
-    stop_node,
-)
+from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
+from cfontsm_ros.tools.processes import ros_env, start_node, stop_node
 
 
 def core_costs(sets: int) -> dict:
@@ -52,14 +46,14 @@ def core_costs(sets: int) -> dict:
     return out
 
 
-def longest_gap(rec: Recorder, t0: float, t1: float) -> float:
+def longest_gap(rec: Observer, t0: float, t1: float) -> float:
     """The longest gap (ms) between motor_torque_cmd stamps from ``t0`` to ``t1`` (ROS time, s)."""
     st = np.array([s for s, _, _ in rec.decode()["motor_torque_cmd"] if t0 <= s <= t1])
     rec.data["motor_torque_cmd"].clear()
     return float(np.diff(st).max()) * 1e3 if st.size > 1 else (t1 - t0) * 1e3  # none at all: all of it
 
 
-def set_parameter(rec: Recorder, client, name: str, value) -> None:
+def set_parameter(rec: Observer, client, name: str, value) -> None:
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
 
@@ -75,7 +69,7 @@ def node_costs(sets: int, window: float) -> tuple[dict, list, int, str]:
     cfg = config_dir()
     plant = start_node("sim_plant", [cfg / "sim_plant.yaml"])
     ctrl = start_node("controller", [cfg / "controller.yaml"], ["state_timeout:=0.05"])
-    rec = Recorder()
+    rec = Observer()
     gaps = {"cfontsm.lambda1": [], "cfontsm.k1": [], "tracking_error_limit": []}
     quiet = []
     try:

@@ -7,7 +7,8 @@ For each executor (SingleThreadedExecutor, EventsExecutor) this starts sim_plant
 controller (cfontsm, enabled once sim_plant hears it) as separate processes, and beside them a bare node with only a
 steady timer at the same rate and the same executor, on loopback. The bare timer joins the
 graph before the controller is enabled (a participant joining a running loop is another test)
-and counts from one second after the enable. After ``--seconds`` it reads the controller's and sim_plant's /diagnostics and the bare timer's own
+and counts from one second after the enable. After ``--seconds`` it reads the controller's and
+sim_plant's /diagnostics and the bare timer's own
 figures and prints: achieved rate, period p50/p99/max, p99 of |period - nominal|, compute time
 p99 (sample to command ready), whole-tick p99, JointState-to-command latency p50/p99, and the
 ratio of the controller's p99 period deviation to the bare timer's. The bare timer's callback
@@ -32,7 +33,8 @@ import subprocess
 import sys
 import time
 
-from cfontsm_ros.demo import PLANT_STATUS, Recorder, enable_nodes, ros_env, split_cpus, start_node, stop_node
+from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
+from cfontsm_ros.tools.processes import ros_env, split_cpus, start_node, stop_node
 
 BARE = r'''
 import json, sys, threading, time
@@ -96,9 +98,10 @@ def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = F
     # a faulted controller's compute is no longer the law's
     ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05",
                                                    f"cpu_dma_latency:={dma_latency}"])
-    rec = Recorder(record=False)
+    rec = Observer(record=False)
     bare = subprocess.Popen([sys.executable, "-c", BARE, str(rate), kind, str(seconds + 3), str(priority),
-                             json.dumps(loop), str(middleware)], env=ros_env(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+                             json.dumps(loop), str(middleware)], env=ros_env(), stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True)
     try:
         # Every participant joins before the enable: the checklist's order (see the README)
         if bare.stdout.readline().strip() != "ready":

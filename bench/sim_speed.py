@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 
-from cfontsm_ros.compare import run_one
 from cfontsm_ros.control import CONTROLLERS
-from cfontsm_ros.scenario import Scenario
+from cfontsm_ros.offline.compare import run_one
+from cfontsm_ros.offline.scenario import Scenario
 
 
 def main():

@@ -9,8 +9,8 @@ measures.
 
 ``sim``: controller + sim_plant; ``can``: controller + emulated_arm (bridge and drive
 emulator, CiA 402 by default, in one process on a virtual CAN bus). After enabling, it
-prints: controller ticks counted against elapsed time x rate (drift; and the law updates,
-which a late tick catches up, up to 5 periods), resident memory of each
+prints: controller ticks counted against elapsed time x rate (drift), the periods the loop
+missed (a late tick runs the law once, it does not catch up), resident memory of each
 node process after the first window and at the end, compute time per tick and the
 joint-state-to-command latency (the diagnostics' p50/p99, averaged) and tracking RMSE in the
 first and the last window, and the faults seen (each is counted and the node enabled again,
@@ -33,8 +33,8 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import (PLANT_STATUS, Recorder, drive_timeout_ms, enable_nodes, ros_env, split_cpus, start_node,
-                             stop_node)
+from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
+from cfontsm_ros.tools.processes import drive_timeout_ms, ros_env, split_cpus, start_node, stop_node
 
 
 def rss_mib(pid: int) -> float:
@@ -89,7 +89,7 @@ def main():
     ros_env()
     procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin,
                   args.cpu_dma_latency)
-    rec = Recorder(record=False)
+    rec = Observer(record=False)
     rate = 1000.0
     out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority,
            "middleware_priority": args.middleware_priority, "pinned": args.pin,
@@ -140,7 +140,7 @@ def main():
                         rec.enable(True, node="controller", timeout=5.0)
                 if name == "controller: loop":
                     diag.append((t, int(d["ticks"]), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
-                                 int(d["law_updates"]), float(d["steady_time_s"]),
+                                 int(d["missed_periods"]), float(d["steady_time_s"]),
                                  float(d["latency_p50_ms"]), float(d["latency_p99_ms"])))
             if sub is not None and "first" in errors and "last" not in errors and t >= args.window:
                 unwatch()
@@ -164,10 +164,9 @@ def main():
     first, last = d[d[:, 0] <= args.window], d[d[:, 0] >= d[-1, 0] - args.window]
     elapsed = d[-1, 5] - d[0, 5]  # the controller's own clock, when it counted the ticks
     ticks = d[-1, 1] - d[0, 1]
-    updates = d[-1, 4] - d[0, 4]
     out.update(
         ticks=int(ticks), expected_ticks=int(elapsed * rate), drift=float(1 - ticks / (elapsed * rate)),
-        law_updates=int(updates), law_drift=float(1 - updates / (elapsed * rate)),
+        missed_periods=int(d[-1, 4] - d[0, 4]),
         rss_mib=rss, rss_growth_mib={n: rss["end"][n] - rss.get("warm", rss["end"])[n] for n in procs},
         compute_first_us=[float(first[:, 2].mean()), float(first[:, 3].mean())],
         compute_last_us=[float(last[:, 2].mean()), float(last[:, 3].mean())],
@@ -179,11 +178,12 @@ def main():
         faults=faults, exit_codes=codes)
     print(f"soak, {args.stack} stack, {elapsed:.0f} s of controller diagnostics")
     print(f"  ticks {out['ticks']} of {out['expected_ticks']} expected: drift {out['drift']:.3%} (target <= 0.5 %);"
-          f" law updates with catch-up {out['law_updates']}: drift {out['law_drift']:.3%}")
+          f" periods missed {out['missed_periods']}")
     for n in procs:
         print(f"  {n}: resident {rss.get('warm', {}).get(n, float('nan')):.1f} MiB after {args.window:g} s, "
               f"{rss['end'][n]:.1f} MiB at the end (growth {out['rss_growth_mib'][n]:+.1f} MiB)")
-    print(f"  compute per tick p50 / p99: first window {out['compute_first_us'][0]:.0f} / {out['compute_first_us'][1]:.0f} µs,"
+    print(f"  compute per tick p50 / p99: first window {out['compute_first_us'][0]:.0f} / "
+          f"{out['compute_first_us'][1]:.0f} µs,"
           f" last {out['compute_last_us'][0]:.0f} / {out['compute_last_us'][1]:.0f} µs")
     print(f"  joint-state-to-command latency p50 / p99: first window {out['latency_first_ms'][0]:.2f} /"
           f" {out['latency_first_ms'][1]:.2f} ms, last {out['latency_last_ms'][0]:.2f} / {out['latency_last_ms'][1]:.2f} ms")

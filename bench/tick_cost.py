@@ -34,14 +34,16 @@ from builtin_interfaces.msg import Duration
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from cfontsm_ros.demo import ros_env
+from cfontsm_ros.control.trajectory import Spline
 from cfontsm_ros.nodes.common import hold_cpu_dma_latency
-from cfontsm_ros.nodes.controller import SIGNALS, ControllerNode
-from cfontsm_ros.trajectory import Spline
+from cfontsm_ros.nodes.controller import ControllerNode
+from cfontsm_ros.runtime.controller_loop import SIGNALS
+from cfontsm_ros.tools.processes import ros_env
 
 PARTS = ("clock", "measure", "reference", "update", "state row", "compute", "advance", "whole tick", "tick CPU",
          "node compute")
 REFERENCE_LOOPS = 200
+ZERO = [0.0, 0.0]
 
 
 def _fixed_work() -> float:
@@ -80,19 +82,19 @@ def run(node, msg, ticks: int, how: str, period: float) -> dict:
     for k in range(ticks):
         pause(how, period)
         msg.header.stamp = node.get_clock().now().to_msg()
-        node._latest, node._received = msg, pc()
+        node._on_state(msg)
         a = pc()
         now_ns = node._now_ns()
         b = pc()
-        stamp, t_sample, q, dq, applied = node._measure(now_ns * 1e-9, a)
+        stamp, t_sample, q, dq, applied = node.loop._measure(now_ns * 1e-9, a)
         c = pc()
-        q_d, dq_d, ddq_d = node._reference.at(a - node._t_enable)
+        q_d, dq_d, ddq_d = node.loop.reference.at(a - node.loop.t_enable)
         d = pc()
-        node._ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
+        node.loop.ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
         e = pc()
-        [x for s in SIGNALS for x in node._ctrl.signals.get(s, node._zero)]
+        [x for s in SIGNALS for x in node.loop.ctrl.signals.get(s, ZERO)]
         f = pc()
-        node._ctrl.advance()
+        node.loop.ctrl.advance()
         f2 = pc()
         msg.header.stamp = node.get_clock().now().to_msg()
         g, cpu = pc(), time.thread_time()
@@ -127,23 +129,23 @@ def main():
         rclpy.spin_once(node, timeout_sec=0.02)
     msg = JointState(name=["joint1", "joint2"], position=[-0.9, 0.35], velocity=[0.0, 0.0], effort=[0.0, 0.0])
     msg.header.stamp = node.get_clock().now().to_msg()
-    node._latest, node._received = msg, time.perf_counter()
+    node._on_state(msg)
     ok, why = node._enable()
     if not ok:
         raise SystemExit(why)
     if args.reference == "steady":
-        node._t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in
+        node.loop.t_enable -= node.get_parameter("reference.ramp_s").value  # past the blend-in
     elif args.reference == "trajectory":  # slow enough to pass the limits, long enough for the run
         node._on_trajectory(JointTrajectory(joint_names=["joint1", "joint2"], points=[
             JointTrajectoryPoint(positions=p, time_from_start=Duration(sec=20 * k))
             for k, p in enumerate(([-0.5, 0.1], [-0.7, 0.6], [-0.2, 0.0]), start=1)]))
-        if not isinstance(node._reference, Spline):
+        if not isinstance(node.loop.reference, Spline):
             raise SystemExit("the joint trajectory was rejected")
     period = 1.0 / node.rate_hz
     res = {how: run(node, msg, args.ticks, how, period) | run_reference(args.ticks, how, period)
            for how in ("hot", "spun", "cold")}
-    if node._mode.value != "running":  # a faulted tick only publishes zero: its figures would mislead
-        raise SystemExit(f"the controller left running: {node._cause}")
+    if node.loop.mode.value != "running":  # a faulted tick only publishes zero: its figures would mislead
+        raise SystemExit(f"the controller left running: {node.loop.cause}")
     print(f"controller {args.controller}, reference {args.reference}, {args.ticks} ticks each; µs")
     print(f"  {'part':<11}" + "".join(f" {how + ' p50':>9} {'p90':>6} {'p99':>6} " for how in res) + "  cold/hot p50")
     for part in res["hot"]:

@@ -1,24 +1,39 @@
-"""Keeps any DDS traffic of the tests on loopback, in a domain of this run's own; the
-fixtures of the tests that run nodes as processes."""
+"""Keeps any DDS traffic of the tests on loopback, in a domain of this run's own; the markers'
+shared rules; the fixtures of the tests that run nodes as processes.
 
+Markers (``pytest -m "not process"`` is the fast loop): ``ros`` needs rclpy (skipped without it,
+unless CFONTSM_REQUIRE_ROS=1, as in CI, makes its absence an error); ``process`` starts the
+package's nodes or tools as processes; ``can`` runs the CAN path; ``slow`` takes over ~10 s.
+"""
+
+import importlib.util
 import os
 import signal
 
 import pytest
 
-from cfontsm_ros.demo import ros_env
+from cfontsm_ros.tools.processes import ros_env
 
 # Loopback, and a domain of this run's own for the tests' nodes and the nodes they start:
 # CFONTSM_DOMAIN_ID if set (.ci/run sets one), else a random one, never the ROS_DOMAIN_ID
 # exported in the shell, which on the arm's computer may be the live arm's.
 ros_env()
 
+HAVE_ROS = importlib.util.find_spec("rclpy") is not None or os.environ.get("CFONTSM_REQUIRE_ROS") == "1"
+
+
+def pytest_collection_modifyitems(config, items):
+    skip = pytest.mark.skip(reason="needs rclpy: pip install -e '.[ros]' (CPython 3.11)")
+    for item in items:
+        if "ros" in item.keywords and not HAVE_ROS:
+            item.add_marker(skip)
+
 
 @pytest.fixture(scope="module")
 def rec():
-    """A test node recording the demo's topics and calling the nodes' services."""
-    from cfontsm_ros.demo import Recorder
-    r = Recorder()
+    """A test node recording the stack's topics and calling the nodes' services."""
+    from cfontsm_ros.tools.observer import Observer
+    r = Observer()
     yield r
     r.close()
 
@@ -26,7 +41,7 @@ def rec():
 @pytest.fixture
 def nodes():
     """``nodes(name, params, extra)`` starts a node process; all are stopped afterwards."""
-    from cfontsm_ros.demo import start_node, stop_node
+    from cfontsm_ros.tools.processes import start_node, stop_node
     procs = []
 
     def start(name, params=(), extra=()):

@@ -3,7 +3,7 @@
 import time
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.demo import PLANT_STATUS, wait_heard
+from cfontsm_ros.tools.observer import PLANT_STATUS, wait_heard
 
 CFG = config_dir()
 

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from cfontsm_ros.can import cia402
-from cfontsm_ros.can.cia402_drives import Cia402Drives
-from cfontsm_ros.can.emulator import Faults
-from cfontsm_ros.can.loopback import RATED_MNM, VirtualArm
-from cfontsm_ros.supervisor import Mode
+from cfontsm_ros.emulation.emulator import Faults
+from cfontsm_ros.emulation.loopback import RATED_MNM, VirtualArm
+from cfontsm_ros.hardware.cia402_drives import Cia402Drives
+from cfontsm_ros.runtime.checks import Mode
 
 PROTOCOLS = ("mit", "cia402")
 RATED = list(RATED_MNM)
@@ -70,7 +70,8 @@ def test_enable_sequence_and_start_up_configuration(rig, protocol):
         assert r.emu._state == [cia402.State.OPERATION_ENABLED] * 2
         for i, node in enumerate(r.emu.nodes):
             assert node.sdo[cia402.MODES_OF_OPERATION].raw == cia402.MODE_CST
-            assert node.sdo[cia402.MAX_TORQUE].raw == round([10.0, 5.0][i] * 1e6 / RATED[i])
+            motor_limit = [20.0 / 2.0, 10.0 / 3.0][i]  # the joints' limits through the rig's ratios 2 and 3
+            assert node.sdo[cia402.MAX_TORQUE].raw == round(motor_limit * 1e6 / RATED[i])
             assert r.emu.rpdo_mapping(i) == [0x60400010, 0x60710010]
             assert (node.sdo[0x60C2][1].raw, node.sdo[0x60C2][2].raw) == (1, -3)   # 1 ms
         assert r.drives.rated_mnm == RATED
@@ -319,7 +320,7 @@ def test_cia402_start_up_fails_clearly_without_drives():
 def test_cia402_start_up_stops_on_a_drive_without_the_rpdo_deadline(monkeypatch):
     """A drive whose RPDO1 has no event timer (0x1400:05) cannot watch the bridge: the
     start-up says so; ``drive_timeout_ms: 0`` would run without."""
-    import cfontsm_ros.can.emulator as emulator
+    import cfontsm_ros.emulation.cia402_emulator as emulator
     full = emulator.object_dictionary
 
     def no_deadline(node_id):
@@ -336,7 +337,7 @@ def test_cia402_start_up_zeroes_the_torque_offset_and_checks_the_mode(monkeypatc
     """0x60B2 is added to every target torque: a drive that kept one would push with zero
     commanded. It is written 0 and read back; 0x6061 must show CST before the first enable.
     A drive that does not take either stops the start-up, naming the object."""
-    import cfontsm_ros.can.emulator as emulator
+    import cfontsm_ros.emulation.cia402_emulator as emulator
     full = emulator.object_dictionary
 
     def with_offset(node_id):
@@ -361,8 +362,8 @@ def test_cia402_start_up_zeroes_the_torque_offset_and_checks_the_mode(monkeypatc
     with pytest.raises(RuntimeError, match=r"drive 3: torque offset 0x60B2 = 0 not taken"):
         VirtualArm("cia402")
     monkeypatch.setattr(emulator, "object_dictionary", full)
-    writes = emulator.DriveEmulator._on_write
-    monkeypatch.setattr(emulator.DriveEmulator, "_on_write",    # a drive that stays in its mode
+    writes = emulator.Cia402Emulator._on_write
+    monkeypatch.setattr(emulator.Cia402Emulator, "_on_write",    # a drive that stays in its mode
                         lambda self, i, index, sub, data: None if index == 0x6060 else writes(self, i, index, sub, data))
     with pytest.raises(RuntimeError, match=r"drive 3: modes of operation display 0x6061 = 0 after writing 0x6060 = 10"):
         VirtualArm("cia402")
@@ -410,12 +411,12 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     """A drive that does not leave fault on the reset edge: within the reset window neither
     joint gets torque (the bridge enabled meanwhile), then the fault is latched again with the
     cause it had; no reset edges after that."""
-    import cfontsm_ros.can.emulator as emulator
+    import cfontsm_ros.emulation.cia402_emulator as emulator
     stuck = emulator.cia402.drive_transition
     monkeypatch.setattr(emulator.cia402, "drive_transition",
                         lambda cur, cw, last: cur if cur is cia402.State.FAULT else stuck(cur, cw, last))
     # a window of 1.5 s (under an enable timeout of 3 s): "still within it" survives a stall of this VM
-    monkeypatch.setattr("cfontsm_ros.can.cia402_drives.RESET_WINDOW", 1.5)
+    monkeypatch.setattr("cfontsm_ros.hardware.cia402_drives.RESET_WINDOW", 1.5)
     r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1), enable_timeout=3.0)
     r.enable()
     r.run(2.0, tau=[0.5, 0.0], until=_until_fault)
@@ -429,7 +430,8 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     assert not r.bridge.last_torque.any() and not r.emu.tau_motor.any(), r.emu.tau_motor
     assert "until every drive is enabled (7: fault)" in r.bridge.command_issue, r.bridge.command_issue
     r.run(2.5, tau=[0.5, 0.0], until=_until_fault)
-    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 1500 ms after the fault reset; before it: drive 7: EMCY 0x2310")
+    _assert_safe(r, "drive 7 still in fault (statusword 0x0208) 1500 ms after the fault reset; "
+                    "before it: drive 7: EMCY 0x2310")
     assert r.drives._cw[1] == cia402.DISABLE_VOLTAGE               # no more reset edges
 
 
@@ -500,7 +502,7 @@ def test_cia402_a_fault_after_the_reset_latches_within_the_reset_window(rig, mon
     """Reset edges go only to the drives in a 402 fault state at reset_fault. Drive 7 had a
     warning EMCY (it stayed out of fault): once running again, a fault of its (no EMCY) must
     latch, not be reset unseen while the window runs."""
-    monkeypatch.setattr("cfontsm_ros.can.cia402_drives.RESET_WINDOW", 30.0)
+    monkeypatch.setattr("cfontsm_ros.hardware.cia402_drives.RESET_WINDOW", 30.0)
     r = rig("cia402")
     r.enable()
     r.inject(can.Message(arbitration_id=0x080 + 7, data=bytes([0x10, 0x42, 0x08, 0, 0, 0, 0, 0]), is_extended_id=False))
@@ -560,7 +562,7 @@ def test_extended_id_and_remote_frames_are_no_replies(rig, protocol):
     """A frame with a 29-bit id equal to a reply's 11-bit id, or a remote frame, is counted
     as unexpected and ignored: the drives send 11-bit data frames."""
     from cfontsm_ros.can import mit
-    from cfontsm_ros.can.cia402_drives import TPDO1, TPDO2
+    from cfontsm_ros.can.cia402_objects import TPDO1, TPDO2
     r = rig(protocol)
     r.run(0.1)
     d = r.drives

@@ -15,11 +15,11 @@ import uuid
 import numpy as np
 import pytest
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
+from cfontsm_ros.config import config_dir
+from cfontsm_ros.tools.observer import Observer
+from cfontsm_ros.tools.processes import ros_env, start_hardware, stop_node
 
-from cfontsm_ros.config import config_dir  # noqa: E402
-from cfontsm_ros.demo import Recorder, ros_env, start_hardware, stop_node  # noqa: E402
+pytestmark = [pytest.mark.ros, pytest.mark.can]
 
 CFG = config_dir()
 PROTOCOLS = ("mit", "cia402")
@@ -31,7 +31,7 @@ DRIVE_SLACK = ["drive_timeout_ms:=2000"]  # the drives' own watchdog on the mast
 
 @pytest.fixture(scope="module")
 def rec():
-    r = Recorder()
+    r = Observer()
     from sensor_msgs.msg import JointState
     from std_srvs.srv import Trigger
     r.plant = []
@@ -86,6 +86,7 @@ def hold_torque(rec, tau, seconds, **kw):
         rec.spin_for(0.005)
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, protocol):
     bridge, emulator = hardware(protocol)
@@ -119,6 +120,7 @@ def test_bridge_and_emulator_processes_enable_command_and_stop(rec, hardware, pr
     assert np.allclose(rec.plant[-1].effort, 0.0, atol=zero), rec.plant[-1].effort
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
     """SIGSTOP the bridge (a hung master, or one held in a publish by a frozen subscriber:
@@ -152,6 +154,7 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
             rec.diagnostics.get(drive)
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     hardware(protocol)
@@ -177,6 +180,7 @@ def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     assert d["mode"] == "running" and d["command"] == "fresh", (d["cause"], d["command"])
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
     env = ros_env()
@@ -192,6 +196,7 @@ def test_bridge_refuses_bad_parameters_and_a_missing_bus(protocol):
         assert expect in out.stderr, out.stderr
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_drive_emulator_refuses_a_real_bus(protocol):
     """The hardware files name the arm's socketcan can0: the emulator must not answer there
@@ -218,15 +223,16 @@ class InProcess:
         from rclpy.context import Context
         from rclpy.parameter import Parameter
 
-        from cfontsm_ros.can.emulator import DriveEmulator
-        from cfontsm_ros.can.transmission import Transmission
+        from cfontsm_ros.emulation.emulator import emulator_class
+        from cfontsm_ros.hardware.transmission import Transmission
         from cfontsm_ros.plant import reference_arm
         self.ctx = Context()
         rclpy.init(context=self.ctx, args=["--ros-args", *ros_args] if ros_args else None)
         channel = uuid.uuid4().hex
         self.emu_bus = can.Bus(interface="virtual", channel=channel)
-        self.emu = DriveEmulator(self.emu_bus, protocol, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
-                                 reference_arm(), rated_torque_mnm=[2000, 2000], mit_can_timeout=2.0)
+        extra = dict(mit=dict(can_timeout=2.0), cia402=dict(rated_torque_mnm=[2000, 2000]))[protocol]
+        self.emu = emulator_class(protocol)(self.emu_bus, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
+                                            reference_arm(), **extra)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
         self._thread.start()
@@ -470,12 +476,13 @@ def test_bridge_refuses_hardware_numbers_out_of_range_naming_them(in_process, na
         a.start()
 
 
+@pytest.mark.process
 def test_the_nodes_of_one_process_run_on_the_last_ones_loop_settings():
     """emulated_arm spins drive_emulator and bridge in one loop: a loop setting given to the
     bridge (checklist step 6 names the bridge) applies, and the emulator's other one is named."""
     import select
 
-    from cfontsm_ros.demo import start_node
+    from cfontsm_ros.tools.processes import start_node
     proc = start_node("emulated_arm", [CFG / "hardware_mit.yaml"], ["bridge:cpu_dma_latency:=1000000"])
     out, end = "", time.monotonic() + 30.0
     try:

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from cfontsm_ros.plant import (Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder,
-                               TwoLinkArm)
+from cfontsm_ros.plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm
 
 
 def test_energy_conserved_without_damping_friction_input():

@@ -4,8 +4,15 @@ import math
 
 import pytest
 
-from cfontsm_ros.can.cia402 import (FAULT_RESET, State, interpolation_period, next_controlword,
-                                    permille_to_torque, state, torque_to_permille)
+from cfontsm_ros.can.cia402 import (
+    FAULT_RESET,
+    State,
+    interpolation_period,
+    next_controlword,
+    permille_to_torque,
+    state,
+    torque_to_permille,
+)
 
 
 @pytest.mark.parametrize("word,expected", [

@@ -5,8 +5,18 @@ import math
 import numpy as np
 import pytest
 
-from cfontsm_ros.can.mit import (ENTER_MOTOR_MODE, EXIT_MOTOR_MODE, SET_ZERO, MitRanges,
-                                 from_uint, pack_command, pack_reply, pack_torque, unpack_command, unpack_reply)
+from cfontsm_ros.can.mit import (
+    ENTER_MOTOR_MODE,
+    EXIT_MOTOR_MODE,
+    SET_ZERO,
+    MitRanges,
+    from_uint,
+    pack_command,
+    pack_reply,
+    pack_torque,
+    unpack_command,
+    unpack_reply,
+)
 
 R = MitRanges()  # mini-cheetah ranges
 

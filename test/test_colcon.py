@@ -11,6 +11,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.process
 def test_colcon_build_install_layout(tmp_path):
     colcon = Path(sys.executable).with_name("colcon")
     if not colcon.exists():

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import yaml
 
-from cfontsm_ros.compare import run_one
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.scenario import Scenario
-from cfontsm_ros.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
+from cfontsm_ros.control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
+from cfontsm_ros.offline.compare import run_one
+from cfontsm_ros.offline.scenario import Scenario
 
 SHIPPED = sorted(p.stem for p in (config_dir() / "scenarios").glob("*.yaml"))
 
@@ -82,6 +82,7 @@ def test_diverging_run_is_reported_not_raised(tmp_path):
     assert len(run.t) < 3000 and all(np.isfinite(m["rmse"]))
 
 
+@pytest.mark.process
 def test_compare_command_json_csv_plots(tmp_path):
     sc = tmp_path / "short.yaml"
     doc = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
@@ -89,7 +90,7 @@ def test_compare_command_json_csv_plots(tmp_path):
     sc.write_text(yaml.safe_dump(doc))
     out = tmp_path / "out"
     js = out / "r.json"  # in --out, which does not exist yet (the README's command)
-    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "compare", "--scenario", str(sc),
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.tools.cli", "compare", "--scenario", str(sc),
                         "--controllers", "cfontsm,pid", "--out", str(out), "--json", str(js)],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
@@ -104,19 +105,21 @@ def test_compare_command_json_csv_plots(tmp_path):
     assert (out / "rmse.png").exists()
 
 
+@pytest.mark.process
 def test_unknown_controller_is_an_error():
-    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "compare", "--scenario", "nominal",
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.tools.cli", "compare", "--scenario", "nominal",
                         "--controllers", "lqr"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "unknown controller 'lqr'" in p.stderr
 
 
+@pytest.mark.process
 def test_tune_writes_gains_usable_by_compare(tmp_path):
     sc = tmp_path / "short.yaml"
     doc = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())
     doc.update(name="short", duration=1.0, metrics_window=[0.5, 1.0])
     sc.write_text(yaml.safe_dump(doc))
     out = tmp_path / "g.yaml"
-    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.cli", "tune", "--controller", "tdc_pd",
+    p = subprocess.run([sys.executable, "-m", "cfontsm_ros.tools.cli", "tune", "--controller", "tdc_pd",
                         "--scenario", str(sc), "--budget", "6", "--seed", "3", "--out", str(out)],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
@@ -138,7 +141,7 @@ def short_scenario(path, **doc):
 
 def test_compare_gains_file_wins_over_the_scenario_overrides(tmp_path):
     """As in tune, whose gains replace a scenario's: ``compare --gains tuned.yaml`` reproduces it."""
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     sc = short_scenario(tmp_path / "short.yaml", controllers={"pid": {"kp": [100.0, 100.0]}})
     gains = tmp_path / "g.yaml"
     gains.write_text(yaml.safe_dump({"controller": {"ros__parameters": {"pid": {"kp": [300.0, 300.0]}}}}))
@@ -152,7 +155,7 @@ def test_compare_gains_file_wins_over_the_scenario_overrides(tmp_path):
 def test_tune_keeps_a_scenario_override_of_a_gain_it_does_not_search(tmp_path):
     """tdc_pd's ``tde_cutoff_hz`` is not searched: the tune's runs take the scenario's, unless a
     ``--gains`` file sets it (the order of compare); the searched gains are the tune's."""
-    from cfontsm_ros.tune import SEARCH, objective, tune
+    from cfontsm_ros.offline.tune import SEARCH, objective, tune
     sc = Scenario.load(short_scenario(tmp_path / "short.yaml", controllers={"tdc_pd": {"tde_cutoff_hz": [5.0, 5.0]}}))
     cutoff = tmp_path / "cutoff.yaml"
     cutoff.write_text(yaml.safe_dump({"controller": {"ros__parameters": {"tdc_pd": {"tde_cutoff_hz": [20.0, 20.0]}}}}))
@@ -165,7 +168,7 @@ def test_tune_keeps_a_scenario_override_of_a_gain_it_does_not_search(tmp_path):
 
 
 def test_compare_rejects_two_scenarios_of_one_name(tmp_path, capsys):
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     a, b = short_scenario(tmp_path / "a.yaml"), short_scenario(tmp_path / "b.yaml", description="B")
     assert main(["compare", "--scenario", str(a), "--scenario", str(b), "--controllers", "pid"]) == 2
     assert capsys.readouterr().err == f"cfontsm compare: error: two scenarios named 'short': {a} and {b}\n"
@@ -183,7 +186,7 @@ def test_compare_rejects_two_scenarios_of_one_name(tmp_path, capsys):
     ("plant: {stiffnes_scale: 0.5}", "unknown plant keys ['stiffnes_scale']"),
 ])
 def test_a_bad_scenario_value_is_one_error_line_naming_the_file_and_scenario(tmp_path, capsys, body, error):
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     f = tmp_path / "bad.yaml"
     f.write_text(f"name: wrong\nduration: 1.0\nmetrics_window: [0.5, 1.0]\n{body}\n")
     assert main(["compare", "--scenario", str(f), "--controllers", "pid"]) == 2
@@ -205,9 +208,52 @@ YAML_ERROR = "expected the node content, but found '<stream end>' (while parsing
      "--out {tmp}/no/g.yaml: no directory {tmp}/no"),
 ])
 def test_bad_yaml_or_output_path_is_one_error_line_before_any_run(tmp_path, capsys, args, error):
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     names = {"sc": short_scenario(tmp_path / "short.yaml"), "bad": tmp_path / "bad.yaml", "tmp": tmp_path}
     names["bad"].write_text("name: x\nduration: [\n")
     command = [a.format(**names) for a in args]
     assert main(command) == 2
     assert capsys.readouterr().err == f"cfontsm {command[0]}: error: {error.format(**names)}\n"  # and no run
+
+
+def test_an_unknown_scenario_name_lists_the_shipped_ones(capsys):
+    from cfontsm_ros.tools.cli import main
+    assert main(["compare", "--scenario", "nominl", "--controllers", "pid"]) == 2
+    err = capsys.readouterr().err
+    assert "nominl: no such scenario file" in err and "nominal, " in err and "payload" in err, err
+
+
+def test_a_bad_number_in_a_reference_or_disturbance_names_its_key(tmp_path, capsys):
+    from cfontsm_ros.tools.cli import main
+    for body, key in (("reference: {components: [{amplitude: [0.4q, 0.3], frequency_hz: 0.2}]}",
+                       "reference.components[0].amplitude must be a number or a list of numbers, got ['0.4q', 0.3]"),
+                      ("disturbance: {steps: [{time: soon, value: 1.0}]}",
+                       "disturbance.steps[0].time must be a number or a list of numbers, got 'soon'")):
+        f = tmp_path / "bad.yaml"
+        f.write_text(f"name: wrong\nduration: 1.0\nmetrics_window: [0.5, 1.0]\n{body}\n")
+        assert main(["compare", "--scenario", str(f), "--controllers", "pid"]) == 2
+        err = capsys.readouterr().err
+        assert err == f"cfontsm compare: error: {f}: scenario wrong: {key}\n", err
+
+
+def test_tune_starts_from_the_shipped_gains_and_says_when_nothing_was_better(tmp_path, monkeypatch, capsys):
+    import cfontsm_ros.offline.tune as tune
+    from cfontsm_ros.config import controller_gains
+    from cfontsm_ros.tools.cli import main
+    seen = []
+    real = tune.run_one
+
+    def spy(sc, kind, gain_files=(), gains=None, label=""):
+        seen.append(gains)
+        return real(sc, kind, gain_files, gains, label)
+    scores = iter([0.5] + [1.0] * 10)  # the start scores best
+    monkeypatch.setattr(tune, "run_one", spy)
+    monkeypatch.setattr(tune, "objective", lambda m, window: next(scores))
+    out = tmp_path / "g.yaml"
+    sc = short_scenario(tmp_path / "short.yaml")
+    assert main(["tune", "--controller", "tdc_pd", "--scenario", str(sc), "--budget", "4", "--out", str(out)]) == 0
+    shipped = controller_gains("tdc_pd")
+    assert all(np.allclose(seen[0][k], shipped[k]) for k in tune.SEARCH["tdc_pd"]), seen[0]
+    assert "found nothing better than the starting gains (objective 0.5) in 4 evaluations" in capsys.readouterr().out
+    written = yaml.safe_load(out.read_text())["controller"]["ros__parameters"]["tdc_pd"]
+    assert all(np.allclose(written[k], shipped[k], rtol=1e-5) for k in shipped if k != "torque_limit")

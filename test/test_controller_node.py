@@ -2,16 +2,13 @@
 states, trajectories and parameter sets do to its mode and its commands. No other node runs;
 the command publisher is replaced by a list (the topic-level tests are in test_nodes.py)."""
 
-import os
 import re
 import time
 
 import pytest
+from nodehelp import CFG
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
-
-from nodehelp import CFG  # noqa: E402
+pytestmark = pytest.mark.ros
 
 
 class Commands:
@@ -82,20 +79,20 @@ def test_disable_ends_a_pending_autostart(controller):
     node = controller("autostart:=true")
     node._pub_cmd.subscribers = 0  # nothing hears the commands yet: autostart waits
     node._on_state(state())
-    assert node._mode.value == "disabled"
+    assert node.loop.mode.value == "disabled"
     assert enable(node, False).success
     node._pub_cmd.subscribers = 1
     run(node, 5)
-    assert node._mode.value == "disabled"
+    assert node.loop.mode.value == "disabled"
     assert all(c == [0.0, 0.0] for c in node._pub_cmd.sent)
 
 
 def test_enable_while_running_keeps_the_law_as_it_is(controller):
     node = running(controller)
-    t_enable = node._t_enable
+    t_enable = node.loop.t_enable
     r = enable(node)
     assert r.success and r.message == "already running"
-    assert node._t_enable == t_enable and node._mode.value == "running"
+    assert node.loop.t_enable == t_enable and node.loop.mode.value == "running"
 
 
 @pytest.mark.parametrize("glitch,cause", [
@@ -105,16 +102,16 @@ def test_enable_while_running_keeps_the_law_as_it_is(controller):
 def test_an_implausible_velocity_or_effort_is_a_fault_not_a_torque(controller, glitch, cause):
     node = running(controller)
     assert run(node, 1, **glitch) == [[0.0, 0.0]]
-    assert node._mode.value == "fault" and cause in node._cause, node._cause
+    assert node.loop.mode.value == "fault" and cause in node.loop.cause, node.loop.cause
     assert run(node, 5) == [[0.0, 0.0]] * 5  # until ~/enable
 
 
 def test_a_position_jump_is_a_velocity_fault_without_measured_velocities(controller):
     node = running(controller)
     run(node, 5, dq=())  # the law differences the positions
-    assert node._mode.value == "running"
+    assert node.loop.mode.value == "running"
     assert run(node, 1, q=(-1.5708 + 0.1, 0.0), dq=()) == [[0.0, 0.0]]  # 0.1 rad in a period
-    assert "velocity" in node._cause and "velocity_limit" in node._cause, node._cause
+    assert "velocity" in node.loop.cause and "velocity_limit" in node.loop.cause, node.loop.cause
 
 
 def test_the_law_differences_stamps_to_the_nanosecond(controller):
@@ -126,8 +123,8 @@ def test_the_law_differences_stamps_to_the_nanosecond(controller):
         node._on_state(state(stamp_ns=t0 + k * 1_000_000))
         time.sleep(0.001)
         node._tick()
-    assert node._mode.value == "running"
-    assert abs(node._ctrl._diff.spacing - 1e-3) < 1e-12, node._ctrl._diff.spacing
+    assert node.loop.mode.value == "running"
+    assert abs(node.loop.ctrl._diff.spacing - 1e-3) < 1e-12, node.loop.ctrl._diff.spacing
 
 
 def test_a_built_in_reference_over_the_trajectory_limits_is_rejected(controller):
@@ -150,16 +147,16 @@ def trajectory(names, points, dt=0.5):
 
 
 def test_trajectories_with_unknown_joints_or_too_many_points_are_rejected(controller):
-    from cfontsm_ros.trajectory import Spline
+    from cfontsm_ros.control.trajectory import Spline
     node = running(controller, "trajectory.max_points:=10")
-    before = node._reference
+    before = node.loop.reference
     for msg in (trajectory(["joint1", "joint2", "wrist"], [[-1.5, 0.1, 0.0]]),
                 trajectory(["joint1", "joint2"], [[-1.5, 0.1]] * 11),
                 trajectory(["joint1", "joint2"], [[-1.5, 0.1, 0.0]])):  # a point with 3 positions
         node._on_trajectory(msg)
-        assert node._reference is before
+        assert node.loop.reference is before
     node._on_trajectory(trajectory(["joint2", "joint1"], [[0.1, -1.5]] * 10))
-    assert isinstance(node._reference, Spline)
+    assert isinstance(node.loop.reference, Spline)
 
 
 @pytest.mark.parametrize("body,name", [

@@ -6,12 +6,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cfontsm_ros.config import controller_gains
-from cfontsm_ros.control import (CONTROLLERS, ControlError, NonFiniteInputError, ParameterError,
-                                 make_controller)
+from cfontsm_ros.control import CONTROLLERS, ControlError, NonFiniteInputError, ParameterError, make_controller
 from cfontsm_ros.control.reaching_law import discrete_band, settling_time_bound
+from cfontsm_ros.control.trajectory import Sinusoid
+from cfontsm_ros.offline.sim import rmse, simulate
 from cfontsm_ros.plant import Encoder, RigidArmPlant
-from cfontsm_ros.sim import rmse, simulate
-from cfontsm_ros.trajectory import Sinusoid
 
 DT = 1e-3
 KINDS = list(CONTROLLERS)

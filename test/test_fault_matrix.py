@@ -8,12 +8,11 @@ import time
 
 import numpy as np
 import pytest
+from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
+from cfontsm_ros.tools.processes import start_node, stop_node
 
-from cfontsm_ros.demo import start_node, stop_node  # noqa: E402
-from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for  # noqa: E402
+pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
 
 def test_plant_stopped_100_ms_then_continued(rec, nodes):
@@ -234,7 +233,7 @@ def test_can_bus_error_frame_faults_the_bridge(rec):
     """An error frame from a third node on the bus (bridge and emulator as processes)."""
     import can
 
-    from cfontsm_ros.demo import start_hardware
+    from cfontsm_ros.tools.processes import start_hardware
     procs = start_hardware("mit", STALL_SLACK, STALL_SLACK)  # else a stall fault could come first
     try:
         clear(rec)

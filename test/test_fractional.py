@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 from scipy.special import gamma
 
-from cfontsm_ros.control.fractional import (Derivative, GrunwaldLetnikov, Integral,
-                                            gl_weight_exact, gl_weights)
+from cfontsm_ros.control.fractional import Derivative, GrunwaldLetnikov, Integral, gl_weight_exact, gl_weights
 
 
 def stream(op, x):

@@ -12,12 +12,12 @@ import time
 
 import numpy as np
 import pytest
+from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
+from cfontsm_ros.records.analysis import analyse
+from cfontsm_ros.tools.processes import start_node, stop_node
 
-from cfontsm_ros.demo import analyse, start_node, stop_node  # noqa: E402
-from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for  # noqa: E402
+pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
 
 def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
@@ -182,7 +182,7 @@ def test_no_enable_while_nothing_subscribes_to_the_commands():
     import subprocess
     import sys
 
-    from cfontsm_ros.demo import ros_env
+    from cfontsm_ros.tools.processes import ros_env
 
     env = ros_env() | {"ROS_DOMAIN_ID": str((int(os.environ["ROS_DOMAIN_ID"]) + 50) % 100 + 1)}
     p = subprocess.run([sys.executable, "-c", NOBODY_LISTENS], env=env, capture_output=True, text=True, timeout=60)
@@ -198,7 +198,8 @@ rclpy.init(args=[])
 node = ControllerNode()
 for sim in (False, True, False):
     ok = node.set_parameters([Parameter("use_sim_time", value=sim)])[0].successful
-    print(sim, ok, abs(node._now_ns() - time.time_ns()) < 1e9, abs(node._now_ns() - node.get_clock().now().nanoseconds) < 1e9)
+    print(sim, ok, abs(node._now_ns() - time.time_ns()) < 1e9,
+          abs(node._now_ns() - node.get_clock().now().nanoseconds) < 1e9)
 """
 
 
@@ -208,7 +209,7 @@ def test_the_tick_clock_follows_use_sim_time():
     import subprocess
     import sys
 
-    from cfontsm_ros.demo import ros_env
+    from cfontsm_ros.tools.processes import ros_env
 
     env = ros_env() | {"ROS_DOMAIN_ID": str((int(os.environ["ROS_DOMAIN_ID"]) + 51) % 100 + 1)}
     p = subprocess.run([sys.executable, "-c", SIM_TIME], env=env, capture_output=True, text=True, timeout=60)
@@ -220,7 +221,7 @@ def test_bad_parameter_file_refuses_to_start(tmp_path):
     import sys
     from pathlib import Path
 
-    from cfontsm_ros.demo import ros_env
+    from cfontsm_ros.tools.processes import ros_env
 
     f = tmp_path / "bad.yaml"
     f.write_text("controller:\n  ros__parameters:\n    cfontsm:\n      gamma: [1.5, 0.5]\n")

@@ -11,12 +11,12 @@ import pytest
 import yaml
 from rosbags.rosbag2 import Reader
 
-from cfontsm_ros.record import BagWriter
+from cfontsm_ros.records.bag_writer import BagWriter
 
 
 def cdr_joint_state(i: int, n: int = 1) -> bytes:
     """A JointState of ``n`` joints stamped ``i`` s, position (rad) and effort (N m) ``i``."""
-    from cfontsm_ros.record import TYPESTORE
+    from cfontsm_ros.records.bag_writer import TYPESTORE
     JS = TYPESTORE.types["sensor_msgs/msg/JointState"]
     Header, Time = TYPESTORE.types["std_msgs/msg/Header"], TYPESTORE.types["builtin_interfaces/msg/Time"]
     m = JS(header=Header(stamp=Time(sec=i, nanosec=0), frame_id=""), name=[f"joint{j + 1}" for j in range(n)],
@@ -48,8 +48,9 @@ def test_bag_never_overwrites(tmp_path):
 def test_plot_of_a_bag_without_reference_draws_positions_and_torques(tmp_path, capsys):
     """A plant's bag (its ``record`` parameter) has no /controller/reference: ``cfontsm plot``
     draws what it has and says so."""
-    from cfontsm_ros.cli import main
-    bag = BagWriter(tmp_path / "plant_bag", {t: "sensor_msgs/msg/JointState" for t in ("/joint_states", "/motor_torque_cmd")})
+    from cfontsm_ros.tools.cli import main
+    bag = BagWriter(tmp_path / "plant_bag",
+                    {t: "sensor_msgs/msg/JointState" for t in ("/joint_states", "/motor_torque_cmd")})
     for i in range(20):
         for t in ("/joint_states", "/motor_torque_cmd"):
             bag.write(t, i * 1_000_000, cdr_joint_state(i, 2))
@@ -63,8 +64,8 @@ def test_plot_of_a_bag_recorded_under_a_namespace(tmp_path, capsys):
     """A controller's bag under ``-r __ns:=/arm -r __node:=ctrl`` (its topics' names, as in
     test_node_record_parameter_under_a_namespace_and_a_new_name): ``cfontsm plot`` finds them by
     their last name and their type."""
-    from cfontsm_ros.bag import read_bag
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.records.bag_reader import read_bag
+    from cfontsm_ros.tools.cli import main
     topics = ("/arm/joint_states", "/arm/motor_torque_cmd", "/arm/ctrl/reference")
     bag = BagWriter(tmp_path / "ctrl_bag", {t: "sensor_msgs/msg/JointState" for t in topics})
     for i in range(20):
@@ -85,7 +86,7 @@ def test_plot_of_a_bag_recorded_under_a_namespace(tmp_path, capsys):
     (("/arm/drive_emulator/plant_state",), "bag: nothing to plot: 0 joint states and no /controller/reference"),
 ])
 def test_plot_of_a_bag_without_one_run_to_plot_is_one_error_line(tmp_path, capsys, topics, error):
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     bag = BagWriter(tmp_path / "bag", {t: "sensor_msgs/msg/JointState" for t in topics})
     for t in topics:
         bag.write(t, 0, cdr_joint_state(0, 2))
@@ -94,14 +95,11 @@ def test_plot_of_a_bag_without_one_run_to_plot_is_one_error_line(tmp_path, capsy
     assert capsys.readouterr().err == f"cfontsm plot: error: {error.format(path=tmp_path / 'bag')}\n"
 
 
-ros = pytest.mark.skipif(os.environ.get("CFONTSM_REQUIRE_ROS") != "1" and not __import__("importlib").util.find_spec("rclpy"),
-                         reason="needs rclpy")
-
-
-@ros
+@pytest.mark.ros
+@pytest.mark.process
 def test_demo_record_holds_what_the_nodes_published(tmp_path):
-    from cfontsm_ros.bag import read_bag
-    from cfontsm_ros.demo import demo
+    from cfontsm_ros.records.bag_reader import read_bag
+    from cfontsm_ros.tools.demo import demo
     s = demo(duration=3.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json")
     assert s["exit_codes"]["recorder"] == 0
     with Reader(tmp_path / "demo_bag") as r:
@@ -116,17 +114,18 @@ def test_demo_record_holds_what_the_nodes_published(tmp_path):
     published = float(s["controller_diagnostics"]["rate_hz"]) * (stamps[-1] - stamps[0])
     assert counts["/motor_torque_cmd"] > 0.5 * published > 1000, (counts, published)
     assert len(data["reference"]) == counts["/controller/reference"]
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     assert main(["plot", str(tmp_path / "demo_bag"), "--out", str(tmp_path / "plots")]) == 0
     assert {f.name for f in (tmp_path / "plots").iterdir()} == {"tracking.png", "errors.png", "torques.png"}
 
 
-@ros
+@pytest.mark.ros
+@pytest.mark.process
 def test_node_record_parameter_and_sigkill(tmp_path):
     """sim_plant records through its ``record`` parameter; the recorder is SIGKILLed
     mid-run and its bag still opens with all but the last second."""
     from cfontsm_ros.config import config_dir
-    from cfontsm_ros.demo import ros_env, start_node, stop_node
+    from cfontsm_ros.tools.processes import ros_env, start_node, stop_node
     ros_env()
     plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={tmp_path / 'plant_bag'}"])
     try:
@@ -149,6 +148,8 @@ def test_node_record_parameter_and_sigkill(tmp_path):
         assert stop_node(plant) == 0
 
 
+@pytest.mark.ros
+@pytest.mark.process
 def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
     """The node recording through ``record`` is SIGKILLed: its recorder is told (parent_pid,
     PR_SET_PDEATHSIG), closes the bag and exits; a recorder whose parent is already gone does
@@ -156,7 +157,7 @@ def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
     import subprocess
 
     from cfontsm_ros.config import config_dir
-    from cfontsm_ros.demo import ros_env, start_node
+    from cfontsm_ros.tools.processes import ros_env, start_node
     ros_env()
     bag = tmp_path / "plant_bag"
     plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={bag}"])
@@ -175,18 +176,20 @@ def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
         time.sleep(0.1)
     with Reader(bag) as r:
         assert {c.topic: c.msgcount for c in r.connections}["/joint_states"] > 500
-    gone = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-p", f"path:={tmp_path / 'b2'}",
+    gone = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args",
+                           "-p", f"path:={tmp_path / 'b2'}",
                            "-p", "parent_pid:=999999999"], env=ros_env(), capture_output=True, text=True, timeout=60)
     assert gone.returncode == 1 and "parent_pid" in gone.stderr, gone.stderr
 
 
-@ros
+@pytest.mark.ros
+@pytest.mark.process
 def test_node_record_parameter_under_a_namespace_and_a_new_name(tmp_path):
     """Under ``-r __ns:=/arm`` (and the controller renamed) each node records its topics as it
     names them: relative ones in /arm, ``~/reference`` under its new name, ``/diagnostics``."""
     import subprocess
 
-    from cfontsm_ros.demo import ros_env, stop_node
+    from cfontsm_ros.tools.processes import ros_env, stop_node
     bags = {"sim_plant": tmp_path / "plant_bag", "controller": tmp_path / "ctrl_bag"}
     procs = [subprocess.Popen([sys.executable, "-m", f"cfontsm_ros.nodes.{node}", "--ros-args", "-r", "__ns:=/arm",
                                *(["-r", "__node:=ctrl"] if node == "controller" else []), "-p", f"record:={bag}"],

@@ -8,8 +8,7 @@ import time
 
 import pytest
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
+pytestmark = pytest.mark.ros
 
 
 def test_joint_state_round_trip_on_loopback():

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from cfontsm_ros.supervisor import JointMap, LoopStats, check_state
+from cfontsm_ros.runtime.checks import JointMap, check_state
+from cfontsm_ros.runtime.stats import LoopStats
 
 J = JointMap(["joint1", "joint2"])
 
@@ -81,7 +82,7 @@ def test_loop_stats():
 
 
 def test_limits_name_the_joint():
-    from cfontsm_ros.supervisor import check_limit
+    from cfontsm_ros.runtime.checks import check_limit
 
     def check(x, limits):
         check_limit(["joint1", "joint2"], x, limits, "tracking error", "tracking_error_limit", "rad")

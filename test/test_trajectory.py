@@ -4,7 +4,7 @@ conditions each trajectory is built to meet."""
 import numpy as np
 import pytest
 
-from cfontsm_ros.trajectory import BlendIn, MinimumJerk, Sinusoids, Spline
+from cfontsm_ros.control.trajectory import BlendIn, MinimumJerk, Sinusoids, Spline
 
 SINUS = Sinusoids([{"amplitude": [0.5, 0.4], "frequency_hz": [0.25, 0.4], "phase": [0.0, 1.0]},
                    {"amplitude": [0.1, 0.05], "frequency_hz": [1.5, 2.0]}], offset=[-1.0, 0.3])
@@ -60,7 +60,7 @@ def test_blend_in_starts_at_rest_from_the_pose_and_ends_on_the_trajectory():
 
 
 def test_a_csv_reference_starts_and_ends_at_rest_with_continuous_acceleration(tmp_path):
-    from cfontsm_ros.trajectory import CsvTrajectory
+    from cfontsm_ros.control.trajectory import CsvTrajectory
     f = tmp_path / "ref.csv"
     f.write_text("t,q1,q2\n0,0,0\n1,0.4,-0.2\n2,0.0,0.1\n")
     traj = CsvTrajectory(f)

@@ -6,10 +6,9 @@ import os
 
 import pytest
 
-if os.environ.get("CFONTSM_REQUIRE_ROS") != "1":
-    pytest.importorskip("rclpy")
+from cfontsm_ros.tools.demo import demo
 
-from cfontsm_ros.demo import demo  # noqa: E402
+pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
 PROTOCOLS = ("mit", "cia402")
 
@@ -26,7 +25,7 @@ def test_whole_stack_tracks_the_reference(protocol):
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
     assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
-    assert max(s["rmse"]) < 0.05, s["rmse"]             # rad; the reference swings +-0.5 rad
+    assert max(s["rmse_mrad"]) < 50.0, s["rmse_mrad"]   # the reference swings +-0.5 rad
     # the loop's rate by the controller's own count; the recorder (best effort, depth 1, three
     # 1 kHz topics in Python) drops messages under load, so what it received is only a sanity check
     assert 500 < float(s["controller_diagnostics"]["rate_hz"]) < 1100, s["controller_diagnostics"]
@@ -35,7 +34,7 @@ def test_whole_stack_tracks_the_reference(protocol):
 
 def test_demo_exits_1_when_the_controller_faults(tmp_path, monkeypatch, capsys):
     """``cfontsm demo`` (no test node alive here: the demo makes its own rclpy context)."""
-    from cfontsm_ros.cli import main
+    from cfontsm_ros.tools.cli import main
     f = tmp_path / "strict.yaml"
     f.write_text("controller:\n  ros__parameters:\n    tracking_error_limit: 0.00001\n")  # 10 µrad: faults
     domain = os.environ["ROS_DOMAIN_ID"]
@@ -53,7 +52,7 @@ def test_demo_stops_its_nodes_when_it_cannot_start_listening(monkeypatch):
     process) raises, and leaves none of the nodes it started running."""
     import rclpy
 
-    import cfontsm_ros.demo as d
+    import cfontsm_ros.tools.demo as d
     started = []
 
     def start(*args, **kw):
@@ -73,7 +72,7 @@ def test_demo_stops_its_nodes_when_it_cannot_start_listening(monkeypatch):
 def test_the_nodes_started_never_join_the_shells_domain(monkeypatch):
     """Without CFONTSM_DOMAIN_ID (a benchmark or the demo run from a shell on the arm's
     computer), the nodes get a domain of their own, never the exported ROS_DOMAIN_ID."""
-    import cfontsm_ros.demo as d
+    import cfontsm_ros.tools.processes as d
     for _ in range(50):
         monkeypatch.delenv("CFONTSM_DOMAIN_ID")
         monkeypatch.setenv("ROS_DOMAIN_ID", "42")

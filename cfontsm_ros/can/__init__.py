@@ -1,1 +1,5 @@
-"""CAN protocols of the drives (no ROS, no bus I/O): frame layouts and conversions."""
+"""CAN protocols of the drives as data: frame layouts, value codecs, state machines, bus load.
+
+No bus I/O and no ROS: plain functions and tables (``canopen``'s object dictionary types for
+CiA 402's objects). Imports nothing else of the package.
+"""

@@ -1,4 +1,7 @@
-"""Control core: plain numpy/scipy, no ROS. See :mod:`.controllers` for the interface."""
+"""The control core: the five control laws behind one interface (:mod:`.controllers`), their parts
+(fractional operators, manifold, reaching law, TDE, differentiator), gain specifications and
+reference trajectories. Plain numpy and scipy, no ROS; imports nothing else of the package.
+"""
 
 from .controllers import CONTROLLERS, Controller, make_controller
 from .errors import ControlError, NonFiniteInputError, NumericalFault, ParameterError

@@ -1,1 +1,3 @@
-"""ROS 2 nodes: thin shells over the core that translate messages and parameters."""
+"""ROS 2 nodes: thin shells over the core that translate messages and parameters into its calls.
+The only subpackage that imports rclpy at module level.
+"""

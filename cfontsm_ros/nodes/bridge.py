@@ -4,7 +4,7 @@ Each cycle of a steady timer at ``rate_hz`` it takes the feedback that arrived, 
 ``joint_states`` (joint side: rad, rad/s, N m; stamped with the bus time of the newest
 feedback), takes the newest ``motor_torque_cmd`` if it is fresh, finite and names only known
 joints, limits it and sends it. Services ``~/enable`` (SetBool), ``~/reset_fault`` and, for
-MIT motors, ``~/set_zero`` (Trigger). Safety logic: :mod:`cfontsm_ros.bridge`.
+MIT motors, ``~/set_zero`` (Trigger). Safety logic: :mod:`cfontsm_ros.hardware.bridge`.
 """
 
 from __future__ import annotations
@@ -21,15 +21,23 @@ from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
-from ..bridge import Bridge
-from ..can.cia402_drives import Cia402Drives
-from ..can.mit_drives import MitDrives
-from ..supervisor import LoopStats, Mode
-from .common import (STEADY, STREAM_PUB, STREAM_SUB, declare_loop_parameters, descriptor, loop_values,
-                     publish_diagnostics, run, status)
-from .recorder import start_recording
+from ..hardware.bridge import Bridge
+from ..hardware.drives import drives_class
+from ..runtime.checks import Mode
+from ..runtime.stats import LoopStats
+from .common import (
+    STEADY,
+    STREAM_PUB,
+    STREAM_SUB,
+    declare_loop_parameters,
+    descriptor,
+    loop_values,
+    publish_diagnostics,
+    run,
+    status,
+)
 from .hardware import declare_hardware
-
+from .recording import start_recording
 
 # command stamps are compared with the node's clock: under use_sim_time a paused /clock would
 # keep the last command fresh for ever
@@ -87,14 +95,8 @@ class BridgeNode(Node):
 
     def _start(self, hw, limits, timeouts) -> None:
         """Drives and bridge (configuring the drives, blocking), then the node's interfaces."""
-        n = len(hw.joints)
         motor_limit = abs(hw.transmission.torque_to_motor(limits["torque_limit"])).tolist()  # N m, motor side
-        if hw.protocol == "mit":
-            drives = MitDrives(self.bus, hw.node_ids, [hw.mit_ranges] * n, motor_limit, hw.mit_reply_id)
-        else:
-            drives = Cia402Drives(self.bus, hw.node_ids, hw.counts_per_rev, hw.velocity_factor,
-                                  motor_limit, self.rate_hz, hw.heartbeat_ms, hw.eds, hw.drive_timeout_ms)
-        self.drives = drives
+        self.drives = drives = drives_class(hw.protocol).from_config(self.bus, hw, motor_limit, self.rate_hz)
         self.bridge = Bridge(drives, hw.joints, hw.transmission, drive_timeout=hw.drive_timeout_ms * 1e-3,
                              **timeouts, **limits)
         self.bridge.start()
@@ -111,7 +113,7 @@ class BridgeNode(Node):
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(SetBool, "~/enable", self._on_enable)
         self.create_service(Trigger, "~/reset_fault", self._on_reset_fault)
-        if hw.protocol == "mit":
+        if drives.can_set_zero:
             self.create_service(Trigger, "~/set_zero", self._on_set_zero)
         self._msg = JointState(name=hw.joints)
         self.create_timer(1.0 / self.rate_hz, self._cycle, clock=STEADY)
@@ -243,7 +245,7 @@ class BridgeNode(Node):
         for i, nid in enumerate(d.ids):
             age = now - d.received_at[i]
             fault = d.faults[i]
-            extra = {"last_emcy": d.last_emcy[i] or "none"} if self.hw.protocol == "cia402" else {}
+            extra = d.diagnostics(i)
             statuses.append(status(self, f"drive {nid} ({self.hw.joints[i]})", "error" if fault else level,
                                    fault or d.state(i), dict(state=d.state(i), fault=fault or "none",
                                    frames_in=int(d.frames_in[i]), cycles_missed=int(b.missed[i]),

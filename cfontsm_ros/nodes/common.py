@@ -13,7 +13,7 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
 # High-rate state and command streams: the newest sample matters, older ones are useless.
@@ -236,8 +236,7 @@ def run(node_factory, args=None) -> int:
         for node in reversed(nodes):
             node.safe_stop()
             if getattr(node, "recording", None) is not None:
-                from .recorder import stop_recording
-                stop_recording(node)
+                node.recording.stop()
             node.destroy_node()
         rclpy.try_shutdown()
         if pm_qos is not None:

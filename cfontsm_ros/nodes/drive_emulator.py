@@ -2,7 +2,8 @@
 
 It reads the same hardware parameters as ``bridge`` (protocol, bus, node ids, transmission),
 refuses a bus other than python-can ``virtual``, ``remote`` or a ``vcan*`` channel unless
-``allow_real_bus`` is true (the hardware files name the arm's ``can0``), plays the drives in a thread of its own (replies go out as soon as a frame arrives), and
+``allow_real_bus`` is true (the hardware files name the arm's ``can0``), plays the drives in a
+thread of its own (replies go out as soon as a frame arrives), and
 publishes ``~/plant_state`` (sensor_msgs/JointState: link angles, rad, and rates, the ground
 truth the drives cannot see) and /diagnostics. Fault injection by parameter (``fault.*``, times
 in s since start; a negative time means never). With ``serve_port`` > 0 and a ``virtual``
@@ -20,7 +21,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from ..can.emulator import DriveEmulator, Faults
+from ..emulation.emulator import Faults, emulator_class
 from ..plant import reference_arm
 from .common import STEADY, STREAM_PUB, declare_loop_parameters, descriptor, publish_diagnostics, run, status
 from .hardware import declare_hardware
@@ -66,12 +67,12 @@ class DriveEmulatorNode(Node):
             from can_remote.server import RemoteServer
             self._server = RemoteServer("127.0.0.1", port, interface="virtual", channel=hw.channel)
             threading.Thread(target=self._server.serve_forever, daemon=True).start()
-        self.emu = DriveEmulator(self.bus, hw.protocol, hw.node_ids, hw.transmission,
-                                 reference_arm(payload=payload), q0=q0,
-                                 mit_ranges=[hw.mit_ranges] * n, mit_reply_id=hw.mit_reply_id,
-                                 rated_torque_mnm=rated, counts_per_rev=hw.counts_per_rev,
-                                 velocity_factor=hw.velocity_factor, faults=faults, feedback=feedback,
-                                 mit_can_timeout=hw.drive_timeout_ms * 1e-3)
+        protocol = dict(mit=dict(ranges=[hw.mit_ranges] * n, reply_id=hw.mit_reply_id,
+                                 can_timeout=hw.drive_timeout_ms * 1e-3),
+                        cia402=dict(rated_torque_mnm=rated, counts_per_rev=hw.counts_per_rev,
+                                    velocity_factor=hw.velocity_factor))[hw.protocol]
+        self.emu = emulator_class(hw.protocol)(self.bus, hw.node_ids, hw.transmission, reference_arm(payload=payload),
+                                               q0, faults=faults, feedback=feedback, **protocol)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set),
                                         daemon=True)

@@ -1,50 +1,19 @@
-"""Hardware description shared by ``bridge`` and ``drive_emulator``: bus, protocol, drives,
-transmissions. Declared read-only: a change of wiring is a restart, never a live edit."""
+"""The hardware parameters shared by ``bridge`` and ``drive_emulator`` (bus, protocol, drives,
+transmissions), read into a :class:`HardwareConfig`. Declared read-only: a change of wiring is a
+restart, never a live edit."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
-import can
 
 from ..can import mit
-from ..can.transmission import Transmission
+from ..hardware.config import HardwareConfig
+from ..hardware.drives import PROTOCOLS
+from ..hardware.transmission import Transmission
 from .common import descriptor
 
-PROTOCOLS = ("mit", "cia402")
 
-
-@dataclass
-class Hardware:
-    protocol: str
-    interface: str
-    channel: str
-    bitrate: int
-    joints: list
-    node_ids: list
-    transmission: Transmission
-    mit_ranges: mit.MitRanges
-    mit_reply_id: int
-    counts_per_rev: list
-    velocity_factor: list
-    heartbeat_ms: int
-    eds: str
-    drive_timeout_ms: int
-
-    def is_test_bus(self) -> bool:
-        """Whether the bus is one made for tests: python-can ``virtual`` or a SocketCAN ``vcan*``
-        channel (not ``remote``: a python-can-remote server may relay a real bus)."""
-        return self.interface == "virtual" or self.channel.startswith("vcan")
-
-    def open_bus(self) -> can.BusABC:
-        kw = dict(interface=self.interface, channel=self.channel)
-        if self.interface not in ("virtual", "remote"):
-            kw["bitrate"] = self.bitrate
-        return can.Bus(**kw)
-
-
-def declare_hardware(node) -> Hardware:
+def declare_hardware(node) -> HardwareConfig:
     """Declare the hardware parameters on ``node``; ValueError naming a bad one."""
     def p(name, value, doc, **kw):
         return node.declare_parameter(name, value, descriptor(doc, read_only=True, **kw)).value
@@ -94,5 +63,5 @@ def declare_hardware(node) -> Hardware:
             raise ValueError(f"parameter '{name}' = {value}: in {low}..{high}{unit}")
     if len(counts) != n or len(vel) != n or not all(c > 0 for c in counts) or not all(v > 0 for v in vel):
         raise ValueError("parameters 'cia402.counts_per_rev' and 'cia402.velocity_factor': one positive value per joint")
-    return Hardware(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
+    return HardwareConfig(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
                     counts, vel, heartbeat, eds, drive_timeout)

@@ -1,5 +1,5 @@
 """``recorder`` node: the package's topics into a crash-safe rosbag2 bag (MCAP), see
-:mod:`cfontsm_ros.record`. Parameters: ``path`` (the bag directory, must not exist),
+:mod:`cfontsm_ros.records.bag_writer`. Parameters: ``path`` (the bag directory, must not exist),
 ``topics`` (names from :data:`TYPES`, recorded as ``/<name>`` after the node's remap rules),
 ``split_s``, ``parent_pid``. Subscriptions are raw (no deserialising)
 and reliable with deep queues, so a message that reaches this process is kept. SIGINT closes
@@ -19,7 +19,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ..record import BagWriter
+from ..records.bag_writer import BagWriter
 from .common import declare_loop_parameters, descriptor, run
 
 TYPES = {  # by name without the leading slash
@@ -29,59 +29,6 @@ TYPES = {  # by name without the leading slash
 }
 DEFAULT_TOPICS = ["joint_states", "motor_torque_cmd", "controller/reference", "controller/state", "diagnostics"]
 QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-
-
-def own_topic(node, topic: str) -> str:
-    """The full name of ``node``'s publisher or subscription that is ``topic`` (a :data:`TYPES`
-    name) relative to its namespace, absolute, or (``controller/reference``) its private
-    ``~/reference``: as the node resolves it, with its namespace, name and remap rules."""
-    own = {e.topic_name for e in (*node.publishers, *node.subscriptions)}
-    forms = [topic, "/" + topic] + (["~/" + topic.split("/", 1)[1]] if "/" in topic else [])
-    for name in map(node.resolve_topic_name, forms):
-        if name in own:
-            return name
-    raise ValueError(f"parameter 'record': the node has no topic {topic!r} (it has {sorted(own)})")
-
-
-def start_recording(node, topics) -> None:
-    """The ``record`` parameter of a node: when set, a ``recorder`` child process writes
-    ``topics`` (:data:`TYPES` names) into that bag, under the names the node has for them
-    (:func:`own_topic`, passed as remap rules). It is told to stop (SIGINT) when the node stops
-    or dies, even by SIGKILL (the recorder's ``parent_pid``), so its bag is then complete."""
-    import subprocess
-    import sys
-
-    path = node.declare_parameter("record", "", descriptor(
-        "write the node's topics to a rosbag2 (MCAP) bag in this new directory; empty: off",
-        read_only=True)).value
-    node.recording = None
-    if not path:
-        return
-
-    topics = [t.lstrip("/") for t in topics]
-    names = [own_topic(node, t) for t in topics]
-    remaps = [a for t, n in zip(topics, names) if n != "/" + t for a in ("-r", f"/{t}:={n}")]
-    before = [node.count_subscribers(t) for t in names]
-    node.recording = subprocess.Popen(
-        [sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args", "-r", f"__node:={node.get_name()}_recorder",
-         *remaps, "-p", f"path:={path}", "-p", f"topics:=[{','.join(topics)}]", "-p", f"parent_pid:={os.getpid()}"])
-    # start-up waits until the recorder listens, so it misses none of this node's messages
-    end = time.monotonic() + 20.0
-    while any(node.count_subscribers(t) <= b for t, b in zip(names, before)):
-        if node.recording.poll() is not None or time.monotonic() > end:
-            raise RuntimeError(f"parameter 'record' = {path!r}: the recorder did not start "
-                               f"(exit {node.recording.poll()})")
-        time.sleep(0.05)
-
-
-def stop_recording(node) -> None:
-    p = getattr(node, "recording", None)
-    if p is not None and p.poll() is None:
-        p.send_signal(2)
-        try:
-            p.wait(10)
-        except Exception:
-            p.kill()
 
 
 def type_name(cls) -> str:

@@ -21,10 +21,20 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from ..plant import Actuator, Encoder, reference_arm
-from ..supervisor import JointMap, LoopStats
-from .common import (STEADY, declare_loop_parameters, STREAM_PUB, STREAM_SUB, descriptor, loop_values,
-                     publish_diagnostics, run, status)
-from .recorder import start_recording
+from ..runtime.checks import JointMap
+from ..runtime.stats import LoopStats
+from .common import (
+    STEADY,
+    STREAM_PUB,
+    STREAM_SUB,
+    declare_loop_parameters,
+    descriptor,
+    loop_values,
+    publish_diagnostics,
+    run,
+    status,
+)
+from .recording import start_recording
 
 
 class SimPlantNode(Node):
@@ -39,7 +49,8 @@ class SimPlantNode(Node):
         self.rate_hz = p("rate_hz", 1000.0, descriptor("plant rate, Hz", 100.0, 10000.0, **ro)).value
         self.timeout = p("command_timeout", 0.02, descriptor("oldest usable command, s", 0.001, 1.0)).value
         limit = p("torque_limit", [20.0, 10.0], descriptor("actuator limit, N m", **ro)).value
-        self.q0 = np.asarray(p("initial_q", [-math.pi / 2, 0.0], descriptor("rest pose at start and reset, rad", **ro)).value)
+        self.q0 = np.asarray(p("initial_q", [-math.pi / 2, 0.0],
+                               descriptor("rest pose at start and reset, rad", **ro)).value)
         scales = {k: p(k, d, descriptor(doc, 0.0, 100.0, **ro)).value for k, d, doc in (
             ("payload", 0.0, "kg at the tip of link 2"), ("stiffness_scale", 1.0, "times Ks"),
             ("friction_scale", 1.0, "times Fc and Fv"), ("inertia_scale", 1.0, "times every inertia"))}

@@ -1,4 +1,6 @@
-"""Plant models (no ROS): link dynamics, the cable-driven arm, actuator, encoders, disturbance."""
+"""Plant models (no ROS): link dynamics, the cable-driven arm, actuator, encoders, disturbance.
+Imports nothing else of the package.
+"""
 
 from .actuator import Actuator
 from .arm import TwoLinkArm

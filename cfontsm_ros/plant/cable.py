@@ -62,6 +62,12 @@ class CableDrivenArm:
         self._x = [float(v) for v in (state if state is not None else self.equilibrium(q0))]
 
     @property
+    def state(self) -> tuple:
+        """``(q1, q2, dq1, dq2, th1, th2, dth1, dth2)`` as floats (rad, rad/s): the whole state
+        in one call, for loops that read several entries."""
+        return tuple(self._x)
+
+    @property
     def q(self) -> np.ndarray:
         return np.array(self._x[0:2])
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 
 class Disturbance:
     """``tau_d(t) = sum_i A_i sin(2 pi f_i t + phi_i) + sum_k v_k [t >= t_k]`` per joint.
@@ -33,7 +35,8 @@ class Disturbance:
 
 
 def _per_joint(v, n):
-    v = [float(v)] * n if isinstance(v, (int, float)) else [float(x) for x in v]
+    v = [float(x) for x in np.ravel(v)]
+    v = v * n if len(v) == 1 else v
     if len(v) != n:
         raise ValueError(f"need 1 or {n} values (one per joint), got {v}")
     return v

@@ -13,7 +13,7 @@ from __future__ import annotations
 import can
 import numpy as np
 
-from . import mit
+from ..can import mit
 from .drives import Drives
 
 # modes of one motor as the bridge tracks them
@@ -22,6 +22,7 @@ REST, ENTERING, MOTOR = "rest", "entering motor mode", "motor mode"
 
 class MitDrives(Drives):
     protocol = "mit"
+    can_set_zero = True
 
     def __init__(self, bus: can.BusABC, node_ids, ranges, torque_limit, reply_id: int = 0):
         """``ranges``: one :class:`mit.MitRanges` per motor; ``torque_limit``: N m per motor
@@ -36,6 +37,11 @@ class MitDrives(Drives):
         self._index = {m: i for i, m in enumerate(self.ids)}
         self._mode = [REST] * len(self.ids)
         self.clamped = 0   # commands the range or the limit clamped (should stay 0: the bridge limits first)
+
+    @classmethod
+    def from_config(cls, bus, config, torque_limit, rate_hz):
+        return cls(bus, config.node_ids, [config.mit_ranges] * len(config.node_ids), torque_limit,
+                   config.mit_reply_id)
 
     def _on_frame(self, msg: can.Message, now: float) -> None:
         if msg.arbitration_id != self.reply_id or len(msg.data) != 6:

@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .config import config_dir
-from .control import CONTROLLERS
-from .plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
-from .trajectory import CsvTrajectory, MinimumJerk, Sinusoids
+from ..config import config_dir, controller_gains, load_parameters
+from ..control import CONTROLLERS, Controller, make_controller
+from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
+from ..plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
@@ -43,6 +43,19 @@ def _float(value, key: str) -> float:
         return float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{key} must be a number, got {value!r}") from None
+
+
+def _numbers(value, key: str) -> np.ndarray:
+    """``value`` (a number or a list of them) as a float array; else a ValueError naming ``key``."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{key} must be a number or a list of numbers, got {value!r}") from None
+
+
+def shipped_scenarios() -> list[str]:
+    """The names of the scenario files shipped in ``config/scenarios``."""
+    return sorted(f.stem for f in (config_dir() / "scenarios").glob("*.yaml"))
 
 
 def _whole(value, key: str) -> int:
@@ -74,6 +87,9 @@ class Scenario:
         path = Path(path)
         if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
             path = config_dir() / "scenarios" / f"{path}.yaml"
+        if not path.is_file():
+            raise ValueError(f"{path}: no such scenario file, nor a shipped scenario of that name (shipped: "
+                             f"{', '.join(shipped_scenarios())})")
         doc = yaml.safe_load(path.read_text()) or {}
         if not isinstance(doc, dict):
             raise ValueError(f"{path}: a scenario is a mapping of keys, got {type(doc).__name__}")
@@ -123,14 +139,25 @@ class Scenario:
 
     def _check_controllers(self) -> None:
         """Each controller of ``controllers:`` with the scenario's overrides, as compare builds it."""
-        from .compare import controller_for  # compare imports this module
         for kind, overrides in (self.controllers or {}).items():
             if not isinstance(overrides or {}, dict):
                 raise TypeError(f"'controllers.{kind}' must be a mapping of gains, got {overrides!r}")
             try:
-                controller_for(self, kind)
+                self.controller(kind)
             except ValueError as exc:
                 raise ValueError(f"controllers.{kind}: {exc}") from None
+
+    def controller(self, kind: str, gain_files=(), gains=None) -> Controller:
+        """The controller ``kind`` with shipped gains, then this scenario's overrides,
+        ``gain_files`` (the user's files win over the scenario, as the gains ``cfontsm tune``
+        searched did) and ``gains`` on top; its torque limit is always the plant's."""
+        g = controller_gains(kind)
+        g.update((self.controllers or {}).get(kind) or {})
+        for f in gain_files:
+            g.update(load_parameters(f, "controller").get(kind, {}))
+        g.update(gains or {})
+        g["torque_limit"] = self.torque_limit
+        return make_controller(kind, g, 2, self.dt)
 
     @property
     def torque_limit(self) -> np.ndarray:
@@ -143,7 +170,9 @@ class Scenario:
 
     def make_plant(self) -> CableDrivenArm:
         p = self.plant
-        dist = Disturbance(self.disturbance.get("sinusoids", ()), self.disturbance.get("steps", ()))
+        sections = {k: [{f: _numbers(v, f"disturbance.{k}[{i}].{f}") for f, v in item.items()}
+                        for i, item in enumerate(self.disturbance.get(k) or ())] for k in ("sinusoids", "steps")}
+        dist = Disturbance(sections["sinusoids"], sections["steps"])
         plant = reference_arm(*(_float(p.get(k, d), f"plant.{k}") for k, d in (
             ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))), dist)
         plant.reset(self.q0)
@@ -167,9 +196,12 @@ class Scenario:
                                      "components": [{"amplitude": [0.5, 0.4], "frequency_hz": [0.25, 0.4]}]}
         kind = r.pop("type", "sinusoids")
         if kind == "sinusoids":
-            return Sinusoids(r["components"], r.get("offset", 0.0))
+            components = [{k: _numbers(v, f"reference.components[{i}].{k}") for k, v in c.items()}
+                          for i, c in enumerate(r["components"])]
+            return Sinusoids(components, _numbers(r.get("offset", 0.0), "reference.offset"))
         if kind == "min_jerk":
-            return MinimumJerk(r["waypoints"], r["move_s"], r.get("dwell_s", 0.0))
+            return MinimumJerk(_numbers(r["waypoints"], "reference.waypoints"), _float(r["move_s"], "reference.move_s"),
+                               _float(r.get("dwell_s", 0.0), "reference.dwell_s"))
         if kind == "csv":
             f = Path(r["file"])
             return CsvTrajectory(f if f.is_absolute() or self.path is None else self.path.parent / f)

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .can.drives import Drives
-from .can.transmission import Transmission
-from .supervisor import JointMap, Mode
+from ..runtime.checks import JointMap, Mode
+from .drives import Drives
+from .transmission import Transmission
 
 
 @dataclass
@@ -152,7 +152,7 @@ class Bridge:
         d = self.drives
         if d.bus_error:
             return d.bus_error
-        for i, f in enumerate(d.faults):
+        for f in d.faults:
             if f:
                 return f
         # the bridge itself stalled while the drives could make torque: nobody watched them, and
@@ -222,6 +222,8 @@ class Bridge:
         """MIT motors: make the present positions the motors' zero (theta = 0). That is the
         joints' zero only with every ``offset`` 0 (q = direction (theta - offset) / ratio), so
         it is refused otherwise, and while running."""
+        if not self.drives.can_set_zero:
+            return False, f"{self.drives.protocol} drives have no set_zero"
         if self.mode is Mode.RUNNING:
             return False, "disable before set_zero"
         if self.tr.offset.any():

@@ -2,13 +2,13 @@
 
 Gains are searched in a unit cube (log scale for gains, linear for orders and exponents;
 inertia-like gains per joint, the others shared by both joints). The budget is a number of
-closed-loop runs of the scenario: the start point (the centre of the box, or the gains of
-``gain_files`` when given), then a scrambled Sobol design over the whole box for half the
+closed-loop runs of the scenario: the start point (the shipped gains, with ``gain_files`` over
+them, exactly as given: one evaluation), then a scrambled Sobol design over the whole box for half the
 budget, then Nelder–Mead from the best point for the rest. Command and seed fix the result. The
 objective is ``mean RMSE (rad) + 1e-5 mean chattering (N m) + 0.1 saturated fraction`` and
 10 more for a diverged run; given several scenarios, the worst of them (so gains that are good
 on one and fragile on another lose). Each run merges the gains as ``cfontsm compare`` does
-(:func:`~cfontsm_ros.compare.controller_for`): the shipped gains, a scenario's ``controllers:``
+(:meth:`~cfontsm_ros.offline.scenario.Scenario.controller`): the shipped gains, a scenario's ``controllers:``
 overrides, ``gain_files``, then the searched gains; so the gains not searched
 (``tde_cutoff_hz``) keep a scenario's override unless a gain file sets them, and the torque limit
 is the plant's. The result holds every gain (a complete parameter file): the searched ones
@@ -24,8 +24,8 @@ import numpy as np
 from scipy.optimize import minimize
 from scipy.stats import qmc
 
+from ..config import controller_gains
 from .compare import run_one
-from .config import controller_gains
 from .scenario import Scenario
 
 # name: (low, high, log scale, one value per joint)
@@ -87,10 +87,10 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
     base = controller_gains(kind, gain_files)
     history = []
 
-    def evaluate(u):
+    def evaluate(u, gains=None):
         if len(history) >= budget:
             return min(h[0] for h in history)  # budget spent: no more runs
-        gains = space.to_gains(u, base)
+        gains = gains or space.to_gains(u, base)
         searched = {k: gains[k] for k in SEARCH[kind]}
         score, m = max(((objective(m, sc.metrics_window[1] - sc.metrics_window[0]), m)
                         for sc in scenarios for m in [run_one(sc, kind, gain_files, searched)[1]]),
@@ -101,7 +101,7 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
               file=sys.stderr, flush=True)
         return score
 
-    evaluate(space.from_gains(base) if gain_files else np.full(len(space.rows), 0.5))
+    evaluate(None, {k: np.broadcast_to(np.asarray(v, float), (2,)).tolist() for k, v in base.items()})  # the start, as given
     sobol = qmc.Sobol(len(space.rows), scramble=True, seed=seed)
     for u in sobol.random(budget // 2 - 1):
         evaluate(u)
@@ -118,6 +118,7 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
         minimize(evaluate, best_u, method="Nelder-Mead", bounds=[(0, 1)] * len(best_u),
                  options={"maxfev": remaining, "initial_simplex": np.array(simplex),
                           "xatol": 1e-4, "fatol": 1e-9})
-    score, gains, m = min(history, key=lambda h: h[0])
+    best = min(range(len(history)), key=lambda i: history[i][0])
+    score, gains, m = history[best]
     return {"kind": kind, "score": score, "gains": gains, "metrics": m, "runs": len(history),
-            "start_score": history[0][0]}
+            "start_score": history[0][0], "improved": best > 0}

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import yaml
 
-from .config import load_parameters
-from .control import CONTROLLERS, ControlError
-from .scenario import Scenario
+from ..config import load_parameters
+from ..control import CONTROLLERS, ControlError
+from ..offline.scenario import Scenario
 
 
 def _kinds(text):
@@ -80,7 +80,7 @@ def _out_dir(path) -> None:
 
 
 def _compare(args) -> int:
-    from .compare import compare
+    from ..offline.compare import compare
 
     scenarios = _inputs(args)
     _out_dir(args.out)
@@ -92,7 +92,7 @@ def _compare(args) -> int:
 
 
 def _tune(args) -> int:
-    from .tune import tune
+    from ..offline.tune import tune
 
     _kinds(args.controller)
     scenarios = _inputs(args)
@@ -112,12 +112,17 @@ def _tune(args) -> int:
     body = {"controller": {"ros__parameters": {args.controller: gains}}}
     Path(args.out).write_text("\n".join(header) + "\n"
                               + yaml.safe_dump(body, sort_keys=False, default_flow_style=None))
-    print(f"{args.controller}: objective {r['start_score']:.4g} -> {r['score']:.4g}; wrote {args.out}")
+    if r["improved"]:
+        print(f"{args.controller}: objective {r['start_score']:.4g} -> {r['score']:.4g}; wrote {args.out}")
+    else:
+        print(f"{args.controller}: found nothing better than the starting gains (objective {r['start_score']:.4g}) in "
+              f"{r['runs']} evaluations; wrote them unchanged to {args.out}")
     return 0
 
 
 def _demo(args) -> int:
-    from .demo import demo, stop_on_signals
+    from .demo import demo
+    from .observer import stop_on_signals
 
     if args.domain_id is not None:  # else ros_env() takes one of its own, never this shell's
         os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
@@ -133,7 +138,7 @@ def _demo(args) -> int:
 
 
 def _plot(args) -> int:
-    from .bag import plot_bag
+    from ..records.bag_reader import plot_bag
 
     for path in plot_bag(args.bag, args.out):
         print(path)

@@ -3,18 +3,20 @@
 A ``Drives`` object keeps the newest feedback of each drive (motor side: rad, rad/s, N m),
 when it arrived, and what went wrong: a drive-reported fault per drive, the last bus error.
 Each cycle the bridge calls :meth:`poll` (take every frame that has arrived, never block) and
-:meth:`send` (one cycle's commands). Protocols subclass it, as python-can's interfaces do
-``BusABC``.
+:meth:`send` (one cycle's commands). Protocols subclass it and are found by name in
+:data:`PROTOCOLS`, as python-can's interfaces subclass ``BusABC`` and are found in ``BACKENDS``.
 """
 
 from __future__ import annotations
 
+import abc
+import importlib
 import math
 
 import can
 import numpy as np
 
-from .bus_load import frame_bits
+from ..can.bus_load import frame_bits
 
 # SocketCAN error classes (linux/can/error.h), in the error frame's arbitration id
 _ERROR_CLASSES = ((0x001, "TX timeout"), (0x002, "lost arbitration"), (0x004, "controller problem"),
@@ -27,10 +29,11 @@ def describe_error_frame(msg: can.Message) -> str:
     return f"CAN error frame ({', '.join(classes) or 'unclassified'}, data {msg.data.hex(' ')})"
 
 
-class Drives:
+class Drives(abc.ABC):
     """N drives, indexed 0..N-1 in the order of ``node_ids``."""
 
     protocol = ""
+    can_set_zero = False   # whether set_zero() is supported (the bridge offers ~/set_zero then)
 
     def __init__(self, bus: can.BusABC, node_ids):
         self.bus = bus
@@ -52,32 +55,49 @@ class Drives:
         self.frames_out = 0
 
     # -- what a protocol provides ---------------------------------------------------------
-    def start(self) -> None:
+    @classmethod
+    @abc.abstractmethod
+    def from_config(cls, bus: can.BusABC, config, torque_limit, rate_hz: float) -> "Drives":
+        """The drives a :class:`~cfontsm_ros.hardware.config.HardwareConfig` describes, with
+        ``torque_limit`` (N m per drive, motor side) and the bridge's cycle ``rate_hz``."""
+
+    def start(self) -> None:  # noqa: B027 -- a hook: drives that need no configuring do nothing
         """Configure the drives (may block, at start-up only); raise with the reason."""
 
+    @abc.abstractmethod
     def _on_frame(self, msg: can.Message, now: float) -> None:
-        raise NotImplementedError
+        """Decode one received data frame (11-bit id) taken by :meth:`poll`."""
 
+    @abc.abstractmethod
     def send(self, torque: np.ndarray, enable: bool) -> None:
         """One cycle's commands: motor torques (N m, finite, already limited) applied only
         where the drive is enabled; ``enable`` moves the drives towards enabled, or off."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def enabled(self) -> list[bool]:
         """Which drives apply torque now (motor mode, or operation enabled)."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def state(self, i: int) -> str:
-        raise NotImplementedError
+        """Drive ``i``'s state in words (for diagnostics)."""
 
-    def check_limits(self, tr, torque_limit, velocity_limit, lower, upper) -> None:
+    def check_limits(self, tr, torque_limit, velocity_limit, lower, upper) -> None:  # noqa: B027 -- a hook
         """Raise ValueError naming the parameter when the joint-side limits (N m, rad/s, rad)
-        do not fit what the protocol carries; the default protocol has nothing to check."""
+        do not fit what the protocol carries; by default there is nothing to check."""
 
+    @abc.abstractmethod
     def stop(self) -> str:
         """Zero torque and leave the enabled state, at shutdown; returns what could not be
         done (which drives, why), or an empty string."""
-        raise NotImplementedError
+
+    def diagnostics(self, i: int) -> dict:
+        """What the protocol adds to drive ``i``'s diagnostics (key: value as text)."""
+        return {}
+
+    def set_zero(self) -> str:
+        """Make the present positions the drives' zero; returns why not, or an empty string.
+        Only protocols with :attr:`can_set_zero` do."""
+        return f"{self.protocol} drives have no set_zero"
 
     # -- shared ---------------------------------------------------------------------------
     def poll(self, now: float) -> None:
@@ -122,3 +142,16 @@ class Drives:
     def reset_faults(self) -> None:
         self.faults = [""] * len(self.ids)
         self.bus_error = ""
+
+
+# name -> (module, class), imported when first asked for, as python-can's BACKENDS
+PROTOCOLS = {"mit": (".mit_drives", "MitDrives"), "cia402": (".cia402_drives", "Cia402Drives")}
+
+
+def drives_class(protocol: str) -> type[Drives]:
+    """The :class:`Drives` of ``protocol`` (a key of :data:`PROTOCOLS`); ValueError naming the known ones."""
+    try:
+        module, name = PROTOCOLS[protocol]
+    except KeyError:
+        raise ValueError(f"protocol {protocol!r}: one of {list(PROTOCOLS)}") from None
+    return getattr(importlib.import_module(module, __package__), name)

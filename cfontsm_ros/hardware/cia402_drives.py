@@ -27,81 +27,19 @@ import time
 
 import can
 import canopen
-from canopen.objectdictionary import ODRecord, ODVariable, ObjectDictionary
-from canopen.objectdictionary import datatypes as dt
 import numpy as np
 
-from . import cia402
-from .cia402 import State
+from ..can import cia402
+from ..can.cia402 import State
+from ..can.cia402_objects import EMCY_SIZE, NMT_OPERATIONAL, RPDO1, RPDO1_COM, SYNC_ID, TPDO1, TPDO2, object_dictionary
 from .drives import Drives
 
-RPDO1 = struct.Struct("<Hh")   # controlword, target torque (per mille of rated)
-TPDO1 = struct.Struct("<Hi")   # statusword, position actual (increments)
-TPDO2 = struct.Struct("<ih")   # velocity actual (drive units), torque actual (per mille)
-SYNC_ID = 0x080
-RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadline), ms
-EMCY_RPDO_TIMEOUT = 0x8250
-NMT_OPERATIONAL = 5
-EMCY_SIZE = 8       # error code, error register, 5 manufacturer bytes
 # s a drive gets to leave fault after reset_faults(): one leaves within ms of the reset edge;
 # 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
 # the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
 RESET_WINDOW = 0.5
 STOP_TRIES = 3      # sends of each disable frame, and of the SYNC after them, at stop()
 FAULT_STATES = (State.FAULT, State.FAULT_REACTION_ACTIVE)
-
-
-def _var(name, index, sub, data_type, access="rw", default=None, pdo=False) -> ODVariable:
-    v = ODVariable(name, index, sub)
-    v.data_type, v.access_type, v.default, v.pdo_mappable = data_type, access, default, pdo
-    return v
-
-
-def _record(name, index, members, count_writable=False) -> ODRecord:
-    r = ODRecord(name, index)
-    for sub, (mname, data_type, default) in enumerate(members):
-        access = "rw" if sub or count_writable else "ro"
-        r.add_member(_var(mname, index, sub, data_type, access, default))
-    return r
-
-
-def object_dictionary(node_id: int) -> ObjectDictionary:
-    """The objects the bridge uses, as a generic CiA 402 drive has them. A vendor EDS
-    (``canopen.import_od``) can replace it; it must hold the same objects."""
-    od = ObjectDictionary()
-    od.node_id = node_id
-    for index, name, data_type, access, default, pdo in (
-            (0x1000, "Device type", dt.UNSIGNED32, "ro", 0x00020192, False),
-            (0x1001, "Error register", dt.UNSIGNED8, "ro", 0, False),
-            (0x1017, "Producer heartbeat time", dt.UNSIGNED16, "rw", 0, False),
-            (0x603F, "Error code", dt.UNSIGNED16, "ro", 0, False),
-            (cia402.CONTROLWORD, "Controlword", dt.UNSIGNED16, "rw", 0, True),
-            (cia402.STATUSWORD, "Statusword", dt.UNSIGNED16, "ro", 0, True),
-            (cia402.MODES_OF_OPERATION, "Modes of operation", dt.INTEGER8, "rw", 0, False),
-            (cia402.MODES_OF_OPERATION_DISPLAY, "Modes of operation display", dt.INTEGER8, "ro", 0, False),
-            (cia402.POSITION_ACTUAL, "Position actual value", dt.INTEGER32, "ro", 0, True),
-            (cia402.VELOCITY_ACTUAL, "Velocity actual value", dt.INTEGER32, "ro", 0, True),
-            (cia402.TARGET_TORQUE, "Target torque", dt.INTEGER16, "rw", 0, True),
-            (cia402.MAX_TORQUE, "Max torque", dt.UNSIGNED16, "rw", 1000, False),
-            (cia402.RATED_TORQUE, "Motor rated torque", dt.UNSIGNED32, "rw", 0, False),
-            (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True),
-            (cia402.TORQUE_OFFSET, "Torque offset", dt.INTEGER16, "rw", 0, True)):
-        od.add_object(_var(name, index, 0, data_type, access, default, pdo))
-    od.add_object(_record("Interpolation time period", cia402.INTERPOLATION_PERIOD, (
-        ("Highest sub-index", dt.UNSIGNED8, 2), ("Interpolation time units", dt.UNSIGNED8, 1),
-        ("Interpolation time index", dt.INTEGER8, -3))))
-    for com, mapping, cob in ((0x1400, 0x1600, 0x200), (0x1800, 0x1A00, 0x180), (0x1801, 0x1A01, 0x280)):
-        kind = "RPDO" if com < 0x1800 else "TPDO"
-        no = (com & 0xFF) + 1
-        od.add_object(_record(f"{kind}{no} communication parameter", com, (
-            ("Highest sub-index", dt.UNSIGNED8, 5), ("COB-ID", dt.UNSIGNED32, cob + node_id),
-            ("Transmission type", dt.UNSIGNED8, 1), ("Inhibit time", dt.UNSIGNED16, 0),
-            ("Reserved", dt.UNSIGNED8, 0), ("Event timer", dt.UNSIGNED16, 0))))
-        od.add_object(_record(f"{kind}{no} mapping parameter", mapping,
-                              [("Number of mapped objects", dt.UNSIGNED8, 0)]
-                              + [(f"Mapped object {k}", dt.UNSIGNED32, 0) for k in range(1, 9)],
-                              count_writable=True))
-    return od
 
 
 class Cia402Drives(Drives):
@@ -145,6 +83,11 @@ class Cia402Drives(Drives):
         self.heartbeat_timeout = 3e-3 * self.heartbeat_ms
         self._now = self._started = -math.inf
         self._nmt_start_sent = math.inf
+
+    @classmethod
+    def from_config(cls, bus, config, torque_limit, rate_hz):
+        return cls(bus, config.node_ids, config.counts_per_rev, config.velocity_factor, torque_limit,
+                   rate_hz, config.heartbeat_ms, config.eds, config.drive_timeout_ms)
 
     # -- start-up ---------------------------------------------------------------------------
     def start(self, sdo_timeout: float = 0.5) -> None:
@@ -348,6 +291,9 @@ class Cia402Drives(Drives):
             return "no statusword yet"
         st = _state(sw)
         return st.value if st else f"invalid statusword 0x{sw:04X}"
+
+    def diagnostics(self, i: int) -> dict:
+        return {"last_emcy": self.last_emcy[i] or "none"}
 
     def reset_faults(self) -> None:
         """Clear the latched faults; send fault-reset edges to the drives in a 402 fault state

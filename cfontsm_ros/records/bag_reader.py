@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from rosbags.rosbag2 import Reader
 
-from .record import TYPESTORE
+from .bag_writer import TYPESTORE
 
 # the topic's last name component (the analysis' name) -> the field that carries the values
 FIELDS = {"joint_states": "position", "motor_torque_cmd": "effort", "reference": "position"}
@@ -47,7 +47,7 @@ def plot_bag(path, out_dir="plots") -> list:
     """The demo's tracking, error and torque plots of a bag with ``/controller/reference`` (a
     controller's or the demo's); of any other (a plant's), joint positions and commanded torques.
     The topics may be under a namespace (:func:`find_topics`)."""
-    from .demo import analyse, plot_analysis
+    from .analysis import analyse, plot_analysis
     data, name = read_bag(path), Path(path).name
     if data["reference"]:
         res = analyse(data, t_from=0.0)
@@ -60,8 +60,8 @@ def plot_bag(path, out_dir="plots") -> list:
 def plot_without_reference(data: dict, name: str, out_dir) -> list:
     """``positions.png`` (joint_states, rad) and ``torques.png`` (motor_torque_cmd at the joint
     state stamps, N m; empty without commands) of :func:`read_bag`'s ``data``."""
-    from .plots import plot_runs
-    from .sim import Run
+    from ..offline.plots import plot_runs
+    from ..offline.sim import Run
     js, cmd = sorted(data["joint_states"]), sorted(data["motor_torque_cmd"])
     if len(js) < 2:
         raise RuntimeError(f"{name}: nothing to plot: {len(js)} joint states and no /controller/reference")

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .control import ControlError, Controller
+from ..control import ControlError, Controller
 
 
 @dataclass

@@ -10,13 +10,13 @@ import uuid
 
 import can
 
-from ..bridge import Bridge
+from ..can import mit
+from ..hardware.bridge import Bridge
+from ..hardware.config import HardwareConfig
+from ..hardware.drives import drives_class
+from ..hardware.transmission import Transmission
 from ..plant import reference_arm
-from . import mit
-from .cia402_drives import Cia402Drives
-from .emulator import DriveEmulator, Faults
-from .mit_drives import MitDrives
-from .transmission import Transmission
+from .emulator import Faults, emulator_class
 
 NODE_IDS = (3, 7)
 RATED_MNM = (5000, 3000)
@@ -33,10 +33,13 @@ class VirtualArm:
         self.channel = uuid.uuid4().hex
         self.buses = [can.Bus(interface="virtual", channel=self.channel) for _ in range(2)]
         self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
-        self.emulator = DriveEmulator(self.buses[1], protocol, NODE_IDS, self.tr, reference_arm(),
-                                      rate_hz=rate_hz, rated_torque_mnm=list(RATED_MNM),
-                                      counts_per_rev=list(COUNTS_PER_REV), faults=faults, feedback=feedback,
-                                      mit_can_timeout=drive_timeout_ms * 1e-3)
+        cfg = HardwareConfig(protocol, "virtual", self.channel, 1_000_000, ["joint1", "joint2"], list(NODE_IDS),
+                             self.tr, mit.MitRanges(), 0, list(COUNTS_PER_REV), [2 * math.pi / 60] * 2, 100, "",
+                             drive_timeout_ms)
+        extra = dict(mit=dict(can_timeout=drive_timeout_ms * 1e-3),
+                     cia402=dict(rated_torque_mnm=list(RATED_MNM), counts_per_rev=list(COUNTS_PER_REV)))[protocol]
+        self.emulator = emulator_class(protocol)(self.buses[1], NODE_IDS, self.tr, reference_arm(), rate_hz=rate_hz,
+                                                 faults=faults, feedback=feedback, **extra)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emulator.run, kwargs=dict(should_stop=self._stop.is_set),
                                         daemon=True)
@@ -44,12 +47,8 @@ class VirtualArm:
         kw = dict(torque_limit=[20.0, 10.0], velocity_limit=[10.0, 10.0], position_lower=[-3.0, -3.0],
                   position_upper=[3.0, 3.0], feedback_timeout=0.05, drive_timeout=drive_timeout_ms * 1e-3)
         kw.update(limits)
-        if protocol == "mit":
-            self.drives = MitDrives(self.buses[0], NODE_IDS, [mit.MitRanges()] * 2,
-                                    abs(self.tr.torque_to_motor(kw["torque_limit"])))
-        else:
-            self.drives = Cia402Drives(self.buses[0], NODE_IDS, COUNTS_PER_REV, [2 * math.pi / 60] * 2,
-                                       [10.0, 5.0], rate_hz, drive_timeout_ms=drive_timeout_ms)
+        motor_limit = abs(self.tr.torque_to_motor(kw["torque_limit"]))
+        self.drives = drives_class(protocol).from_config(self.buses[0], cfg, motor_limit, rate_hz)
         try:
             self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
             self.bridge.start()

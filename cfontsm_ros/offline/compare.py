@@ -9,28 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import controller_gains, load_parameters
-from .control import CONTROLLERS, make_controller
+from ..control import CONTROLLERS
 from .metrics import metrics
 from .scenario import Scenario
 from .sim import Run, simulate
 
 
-def controller_for(scenario: Scenario, kind: str, gain_files=(), gains=None):
-    """The controller ``kind`` with shipped gains, then the scenario's overrides, ``gain_files``
-    (the user's files win over the scenario, as the gains ``cfontsm tune`` searched did) and
-    ``gains`` on top; its torque limit is always the plant's."""
-    g = controller_gains(kind)
-    g.update((scenario.controllers or {}).get(kind) or {})
-    for f in gain_files:
-        g.update(load_parameters(f, "controller").get(kind, {}))
-    g.update(gains or {})
-    g["torque_limit"] = scenario.torque_limit
-    return make_controller(kind, g, 2, scenario.dt)
-
-
 def run_one(scenario: Scenario, kind: str, gain_files=(), gains=None, label="") -> tuple[Run, dict]:
-    ctrl = controller_for(scenario, kind, gain_files, gains)
+    ctrl = scenario.controller(kind, gain_files, gains)
     run = simulate(ctrl, scenario.make_plant(), scenario.make_reference(), scenario.duration,
                    scenario.dt, encoder=scenario.make_encoder(), actuator=scenario.make_actuator(),
                    label=label)
@@ -74,7 +60,7 @@ def compare(scenarios: list[Scenario], kinds: list[str] | None, gain_files=(), o
     if out_dir is not None:
         from .plots import plot_runs, plot_summary
         for name, by_kind in runs.items():
-            plot_runs(Path(out_dir) / name, name, by_kind)
+            plot_runs(Path(out_dir) / name, name, by_kind, window=named[name].metrics_window)
         plot_summary(Path(out_dir) / "rmse.png", result)
     return result
 
