@@ -3,7 +3,7 @@ The tracking error is the controller's own (``~/state`` row e = q_d - q measured
 in the first and last window: recording every message of an hour would load the machine it
 measures.
 
-    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--priority 0] [--middleware-priority 0] [--pin]
+    python bench/soak.py --stack sim [--duration 3600] [--window 60] [--rate 1000] [--priority 0] [--pin]
                          [--cpu-dma-latency -1] [--json F]
     python bench/soak.py --stack can ...
 
@@ -16,7 +16,9 @@ joint-state-to-command latency (the diagnostics' p50/p99, averaged) and tracking
 first and the last window, and the faults seen (each is counted and the node enabled again,
 so the run goes on), each with the CPU time the hypervisor stole in that second (``steal``
 in /proc/stat: the VM was not running at all).
-Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults.
+Targets: drift <= 0.5 %; memory growth a few MiB once warm; compute flat; no faults. A run
+whose loop fell under 95 % of its rate or overran in over 1 % of its ticks (its last
+diagnostics), or faulted, is reported NOT OK, with the figure.
 ``--pin``: the controller on the last CPU, the other node and this script on the rest
 (``cpu_affinity``; needs no privilege, unlike the priorities). ``--cpu-dma-latency 0``: the
 controller's ``cpu_dma_latency``, idle CPUs poll while it runs (system-wide).
@@ -33,6 +35,7 @@ import time
 import numpy as np
 
 from cfontsm_ros.config import config_dir
+from cfontsm_ros.tools.demo import loop_failures
 from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
 from cfontsm_ros.tools.processes import drive_timeout_ms, ros_env, split_cpus, start_node, stop_node
 
@@ -53,21 +56,21 @@ def steal_ms() -> list[float]:
 
 
 def start(stack: str, protocol: str, timeout: float, priority: int, middleware: int, pin: bool,
-          dma_latency: int = -1) -> dict:
+          dma_latency: int = -1, rate: float = 1000.0) -> dict:
     cfg = config_dir()
     procs = {}
     prio = [f"thread_priority:={priority}", f"middleware_priority:={middleware}"]
     loop, rest = split_cpus(pin)
     plant = prio + [f"cpu_affinity:={rest}"]
     if stack == "sim":
-        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)
+        procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant + [f"rate_hz:={rate}"])
     else:
         procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], plant + [
             "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}",
-            f"drive_timeout_ms:={drive_timeout_ms(timeout)}"])
+            f"drive_timeout_ms:={drive_timeout_ms(timeout)}", f"bridge:rate_hz:={rate}"])
     procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
                                      prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}",
-                                             f"cpu_dma_latency:={dma_latency}"])
+                                             f"cpu_dma_latency:={dma_latency}", f"rate_hz:={rate}"])
     return procs
 
 
@@ -78,6 +81,7 @@ def main():
     p.add_argument("--duration", type=float, default=3600.0, help="s after enable")
     p.add_argument("--window", type=float, default=60.0, help="s: the first and last window compared")
     p.add_argument("--timeout", type=float, default=0.05, help="state/feedback/command timeouts, s")
+    p.add_argument("--rate", type=float, default=1000.0, help="the controller's and the plant's (or bridge's) rate, Hz")
     p.add_argument("--priority", type=int, default=0, help="the nodes' thread_priority (SCHED_FIFO), 0 = normal")
     p.add_argument("--middleware-priority", type=int, default=0, help="the nodes' middleware_priority")
     p.add_argument("--pin", action="store_true", help="controller on the last CPU, the rest elsewhere")
@@ -87,10 +91,10 @@ def main():
     if not 0 < 2 * args.window <= args.duration:
         p.error(f"--window {args.window:g} s: the first and the last window need at most half of --duration")
     ros_env()
+    rate = args.rate
     procs = start(args.stack, args.protocol, args.timeout, args.priority, args.middleware_priority, args.pin,
-                  args.cpu_dma_latency)
+                  args.cpu_dma_latency, rate)
     rec = Observer(record=False)
-    rate = 1000.0
     out = {"stack": args.stack, "duration_s": args.duration, "thread_priority": args.priority,
            "middleware_priority": args.middleware_priority, "pinned": args.pin,
            "cpu_dma_latency": args.cpu_dma_latency}
@@ -115,7 +119,7 @@ def main():
         enable_nodes(rec, (["bridge"] if args.stack == "can" else []) + ["controller"], tries=60,
                      heard_by=PLANT_STATUS[args.stack])
         t0 = time.monotonic()
-        diag, faults, rss, steal = [], [], {}, []
+        diag, faults, rss, steal, last_loop = [], [], {}, [], {}
         watch("first")
         last_print = t0
         stolen = steal_ms()
@@ -139,6 +143,7 @@ def main():
                             rec.enable(True, node="bridge", timeout=5.0)
                         rec.enable(True, node="controller", timeout=5.0)
                 if name == "controller: loop":
+                    last_loop = d
                     diag.append((t, int(d["ticks"]), float(d["compute_p50_us"]), float(d["compute_p99_us"]),
                                  int(d["missed_periods"]), float(d["steady_time_s"]),
                                  float(d["latency_p50_ms"]), float(d["latency_p99_ms"])))
@@ -176,6 +181,9 @@ def main():
         steal_total_ms=float(sum(steal)), steal_max_ms_per_s=float(max(steal)),
         seconds_with_steal_over_50ms=int(sum(x > 50 for x in steal)),
         faults=faults, exit_codes=codes)
+    out["failures"] = loop_failures(last_loop) + [f"{len(faults)} faults"] * bool(faults) + \
+        [f"{n} exited with {c}" for n, c in codes.items() if c]
+    out["ok"] = not out["failures"]
     print(f"soak, {args.stack} stack, {elapsed:.0f} s of controller diagnostics")
     print(f"  ticks {out['ticks']} of {out['expected_ticks']} expected: drift {out['drift']:.3%} (target <= 0.5 %);"
           f" periods missed {out['missed_periods']}")
@@ -192,6 +200,7 @@ def main():
           f" {out['steal_max_ms_per_s']:.0f} ms in one second, over 50 ms in {out['seconds_with_steal_over_50ms']} s")
     print(f"  faults (t s, cause, node, steal ms in that second or the one before): {faults or 'none'};"
           f" exit codes {codes}")
+    print("  ok" if out["ok"] else "  NOT OK: " + "; ".join(out["failures"]))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=2)

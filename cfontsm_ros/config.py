@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -41,12 +42,33 @@ def load_parameters(path: Path | str, node: str) -> dict:
     return params
 
 
-def controller_gains(kind: str, files=()) -> dict:
-    """Gains of controller ``kind``: the shipped ``config/gains/<kind>.yaml``, then each of
-    ``files`` (parameter files; those without a block for ``kind`` are skipped) on top."""
-    gains = dict(load_parameters(config_dir() / "gains" / f"{kind}.yaml", "controller").get(kind, {}))
+# The rates (Hz) that have gains of their own: config/gains/<kind>.yaml is 1 kHz's, and
+# config/gains/<rate>hz/<kind>.yaml each other's. The law's sampled dynamics (the TDE's delay of
+# one period, the reaching law's band, the manifold's discrete rate) change with the period, so
+# gains tuned at 1 kHz do not carry over to 250 Hz.
+RATE_BANDS = (1000.0, 500.0, 250.0)
+
+
+def rate_band(rate_hz: float) -> float:
+    """The band whose gains serve a loop at ``rate_hz``: the nearest on a log scale."""
+    return min(RATE_BANDS, key=lambda band: abs(math.log(rate_hz / band)))
+
+
+def gains_file(kind: str, rate_hz: float = 1000.0) -> Path:
+    """The shipped gain file of controller ``kind`` for the rate band of ``rate_hz``."""
+    band = rate_band(rate_hz)
+    d = config_dir() / "gains"
+    return d / f"{kind}.yaml" if band == RATE_BANDS[0] else d / f"{band:g}hz" / f"{kind}.yaml"
+
+
+def controller_gains(kind: str, files=(), rate_hz: float = 1000.0) -> dict:
+    """Gains of controller ``kind``: the shipped ones for the rate band of ``rate_hz``
+    (:func:`gains_file`), then each of ``files`` (parameter files; those without a block for
+    ``kind`` are skipped) on top."""
+    path = gains_file(kind, rate_hz)
+    gains = dict(load_parameters(path, "controller").get(kind, {})) if path.is_file() else {}
     if not gains:
-        raise KeyError(f"no shipped gains for controller '{kind}'")
+        raise KeyError(f"no shipped gains for controller '{kind}' at {rate_band(rate_hz):g} Hz ({path})")
     for f in files:
         gains.update(load_parameters(f, "controller").get(kind, {}))
     return gains

@@ -2,7 +2,8 @@
 
 Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml; see
 config/hardware_cia402.yaml), controller_type (default cfontsm; it overrides
-config/controller.yaml's). Both nodes start disabled: enable the bridge (`ros2 service call
+config/controller.yaml's), rate_hz (controller and bridge, default 1000.0; `cfontsm check` on the
+arm's computer tells what it holds). Both nodes start disabled: enable the bridge (`ros2 service call
 /bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its diagnostics, then enable the
 controller (`/controller/enable`). See the README's hardware checklist.
 """
@@ -10,21 +11,24 @@ controller (`/controller/enable`). See the README's hardware checklist.
 import os
 
 from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
-
-from launch import LaunchDescription
+from launch_ros.parameter_descriptions import ParameterValue
 
 
 def generate_launch_description():
     cfg = os.path.join(get_package_share_directory("cfontsm_ros"), "config")
+    rate = ParameterValue(LaunchConfiguration("rate_hz"), value_type=float)
     return LaunchDescription([
+        # below 1 kHz the controller takes that rate band's gains; `cfontsm check` tells the rate
+        DeclareLaunchArgument("rate_hz", default_value="1000.0"),
         DeclareLaunchArgument("controller_type", default_value="cfontsm"),
         DeclareLaunchArgument("bridge_params", default_value=os.path.join(cfg, "hardware_mit.yaml")),
         Node(package="cfontsm_ros", executable="bridge", name="bridge", output="screen",
-             parameters=[LaunchConfiguration("bridge_params")]),
+             parameters=[LaunchConfiguration("bridge_params"), {"rate_hz": rate}]),
         Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
              parameters=[os.path.join(cfg, "controller.yaml"),
-                         {"controller_type": LaunchConfiguration("controller_type"), "autostart": False}]),
+                         {"controller_type": LaunchConfiguration("controller_type"), "rate_hz": rate, "autostart": False}]),
     ])

@@ -29,6 +29,12 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(skip)
 
 
+def pytest_terminal_summary(terminalreporter):
+    if "CFONTSM_TEST_RATE" in os.environ:  # measured (or set) for this run's process tests
+        why = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller")
+        terminalreporter.write_line(f"process tests ran the stack at {os.environ['CFONTSM_TEST_RATE']} Hz ({why})")
+
+
 @pytest.fixture(scope="module")
 def rec():
     """A test node recording the stack's topics and calling the nodes' services."""

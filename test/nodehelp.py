@@ -1,11 +1,32 @@
 """Helpers of the tests that run nodes as processes (the fixtures are in conftest.py)."""
 
+import os
 import time
 
 from cfontsm_ros.config import config_dir
 from cfontsm_ros.tools.observer import PLANT_STATUS, wait_heard
 
 CFG = config_dir()
+
+
+def stack_rate() -> float:
+    """The rate (Hz) the process tests whose subject is not timing run the stack at: the highest
+    that ``cfontsm check`` finds this computer holds at the start of the run (1000, 500, 250 or
+    100 Hz; a busy or slow machine gets a lower one), measured once per run and kept in
+    CFONTSM_TEST_RATE (set it to choose)."""
+    if "CFONTSM_TEST_RATE" not in os.environ:
+        from cfontsm_ros.tools.check import check
+        result = check(1000.0, 0.5, "cfontsm", seconds=2.0)
+        r = result["recommended"]
+        os.environ["CFONTSM_TEST_RATE"] = f"{r['rate_hz'] if r else 100.0:g}"
+        os.environ["CFONTSM_TEST_RATE_WHY"] = "; ".join(
+            f"{e['probe']['rate_hz']:g} Hz: {'fits' if e['fits'] else ', '.join(e['why'])}" for e in result["probes"])
+    return float(os.environ["CFONTSM_TEST_RATE"])
+
+
+def rate_args() -> list:
+    """``rate_hz`` at :func:`stack_rate` for a node's ``-p`` arguments."""
+    return [f"rate_hz:={stack_rate():.1f}"]
 
 
 def clear(rec):
@@ -45,8 +66,8 @@ def start_loop(rec, nodes, run=True, state_timeout=0.5):
     """sim_plant and controller up, joint states flowing, the controller enabled if ``run``.
     ``state_timeout`` 0.5 s: this shared 2-core machine stalls processes for 50-65 ms now and
     then, a fault that is not these tests' subject; tests of a stale state give theirs."""
-    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"])
-    ctrl = nodes("controller", [CFG / "controller.yaml"], [f"state_timeout:={state_timeout}"])
+    plant = nodes("sim_plant", [CFG / "sim_plant.yaml"], rate_args())
+    ctrl = nodes("controller", [CFG / "controller.yaml"], [f"state_timeout:={state_timeout}", *rate_args()])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     if run:

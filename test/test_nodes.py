@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, last_cmd, rate_args, set_params, stack_rate, start_loop, wait_for
 
 from cfontsm_ros.records.analysis import analyse
 from cfontsm_ros.tools.processes import start_node, stop_node
@@ -30,8 +30,9 @@ def test_closed_loop_tracks_and_keeps_rate(rec, nodes):
     assert d["mode"] == "running" and d["level"] in (0, 1), d
     # the loop's rate by its own count; the recorder (best effort, depth 1, three 1 kHz topics in
     # Python) drops messages under load, so what it received is only a sanity check
-    assert 500 < float(d["rate_hz"]) < 1100, d
-    assert res["command_rate_hz"] > 200, res["command_rate_hz"]
+    rate = stack_rate()
+    assert 0.5 * rate < float(d["rate_hz"]) < 1.1 * rate, d
+    assert res["command_rate_hz"] > 0.2 * rate, res["command_rate_hz"]
     cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
     assert np.isfinite(cmds).all() and np.abs(cmds).max() > 0.1
 
@@ -382,10 +383,10 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
     import sys
     allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
                               "os.sched_param(20))"], capture_output=True).returncode == 0
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("sim_plant", [CFG / "sim_plant.yaml"], rate_args())
     # 0.5 s: about the priorities, not stalls (CI once stalled sim_plant, at normal priority, 73 ms)
     ctrl = nodes("controller", [CFG / "controller.yaml"],
-                 ["state_timeout:=0.5", "thread_priority:=20", "middleware_priority:=10"])
+                 ["state_timeout:=0.5", "thread_priority:=20", "middleware_priority:=10", *rate_args()])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     enable(rec)

@@ -9,6 +9,7 @@ import time
 import numpy as np
 import pytest
 import yaml
+from nodehelp import stack_rate
 from rosbags.rosbag2 import Reader
 
 from cfontsm_ros.records.bag_writer import BagWriter
@@ -100,7 +101,8 @@ def test_plot_of_a_bag_without_one_run_to_plot_is_one_error_line(tmp_path, capsy
 def test_demo_record_holds_what_the_nodes_published(tmp_path):
     from cfontsm_ros.records.bag_reader import read_bag
     from cfontsm_ros.tools.demo import demo
-    s = demo(duration=3.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json")
+    s = demo(duration=3.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json",
+             rate_hz=stack_rate())
     assert s["exit_codes"]["recorder"] == 0
     with Reader(tmp_path / "demo_bag") as r:
         counts = {c.topic: c.msgcount for c in r.connections}
@@ -112,7 +114,7 @@ def test_demo_record_holds_what_the_nodes_published(tmp_path):
     # the recorder drops some: best effort, depth 1), whatever the machine's speed
     stamps = [st for st, _, _ in data["motor_torque_cmd"]]
     published = float(s["controller_diagnostics"]["rate_hz"]) * (stamps[-1] - stamps[0])
-    assert counts["/motor_torque_cmd"] > 0.5 * published > 1000, (counts, published)
+    assert counts["/motor_torque_cmd"] > 0.5 * published > stack_rate(), (counts, published)  # over 2 s of them
     assert len(data["reference"]) == counts["/controller/reference"]
     from cfontsm_ros.tools.cli import main
     assert main(["plot", str(tmp_path / "demo_bag"), "--out", str(tmp_path / "plots")]) == 0

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from nodehelp import stack_rate
 
 pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
@@ -26,10 +27,11 @@ SOAK = Path(__file__).resolve().parents[1] / "bench" / "soak.py"
 def test_short_soak_reports_every_figure(stack, tmp_path):
     out = tmp_path / "soak.json"
     p = subprocess.run([sys.executable, str(SOAK), "--stack", stack, "--duration", "8", "--window", "3",
-                        "--timeout", "0.5", "--json", str(out)], capture_output=True, text=True, timeout=180)
+                        "--timeout", "0.5", "--rate", str(stack_rate()), "--json", str(out)],
+                       capture_output=True, text=True, timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
     r = json.loads(out.read_text())
-    assert r["expected_ticks"] > 3000 and r["ticks"] > 0.5 * r["expected_ticks"], r
+    assert r["expected_ticks"] > 3 * stack_rate() and r["ticks"] > 0.5 * r["expected_ticks"], r
     assert 0 <= r["missed_periods"] < r["expected_ticks"], r  # periods without a tick while running
     assert set(r["exit_codes"].values()) == {0}, r
     nodes = {"controller: loop", "bridge: bus", "sim_plant: plant"}

@@ -172,12 +172,12 @@ def hold_cpu_dma_latency(node, latency_us: int, path: str = CPU_DMA_LATENCY) -> 
     return fd
 
 
-def make_executor(kind: str):
+def make_executor(kind: str, context=None):
     if kind == "events":
         from rclpy.experimental.events_executor import EventsExecutor
-        return EventsExecutor()
+        return EventsExecutor(context=context)
     from rclpy.executors import SingleThreadedExecutor
-    return SingleThreadedExecutor()
+    return SingleThreadedExecutor(context=context)
 
 
 def run(node_factory, args=None) -> int:

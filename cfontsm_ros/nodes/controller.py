@@ -80,7 +80,7 @@ class ControllerNode(Node):
             "most points a ~/joint_trajectory may have, else it is rejected (it is checked between two "
             "ticks: about 10 µs per point here)", constraints=">= 1"))
         for kind, cls in CONTROLLERS.items():
-            defaults = controller_gains(kind)
+            defaults = controller_gains(kind, rate_hz=self.rate_hz)
             for spec in cls.GAINS:
                 value = [float(x) for x in np.broadcast_to(np.asarray(defaults[spec.name], float), (self.n,))]
                 p(f"{kind}.{spec.name}", value,

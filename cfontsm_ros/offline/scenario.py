@@ -7,7 +7,7 @@ starts, which controllers to run with which gain overrides, and over which windo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -151,13 +151,19 @@ class Scenario:
         """The controller ``kind`` with shipped gains, then this scenario's overrides,
         ``gain_files`` (the user's files win over the scenario, as the gains ``cfontsm tune``
         searched did) and ``gains`` on top; its torque limit is always the plant's."""
-        g = controller_gains(kind)
+        g = controller_gains(kind, rate_hz=1.0 / self.dt)
         g.update((self.controllers or {}).get(kind) or {})
         for f in gain_files:
             g.update(load_parameters(f, "controller").get(kind, {}))
         g.update(gains or {})
         g["torque_limit"] = self.torque_limit
         return make_controller(kind, g, 2, self.dt)
+
+    def at_rate(self, rate_hz: float) -> "Scenario":
+        """This scenario with the control period ``1 / rate_hz`` (delays in periods stay periods)."""
+        sc = replace(self, dt=1.0 / float(rate_hz))
+        sc.check()
+        return sc
 
     @property
     def torque_limit(self) -> np.ndarray:

@@ -84,7 +84,11 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
     if budget < 4:
         raise ValueError(f"budget must be at least 4 evaluations, got {budget}")
     space = _Space(kind)
-    base = controller_gains(kind, gain_files)
+    rates = {1.0 / sc.dt for sc in scenarios}
+    if len(rates) > 1:
+        raise ValueError(f"the scenarios tuned on together need one control period, got rates {sorted(rates)} Hz")
+    rate = rates.pop()
+    base = controller_gains(kind, gain_files, rate_hz=rate)
     history = []
 
     def evaluate(u, gains=None):

@@ -1,5 +1,6 @@
 """``cfontsm``: the package's command line (``demo`` runs ROS 2 nodes; the rest is offline).
 
+    cfontsm check [--rate HZ] [--state-timeout S] [--can mit|cia402] [--json F]
     cfontsm demo [--duration 20] [--json F] [--emulate mit|cia402] [--record DIR]
     cfontsm plot BAG [--out DIR]
     cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
@@ -47,7 +48,8 @@ def _inputs(args) -> list[Scenario]:
     """The scenarios, with each ``--gains`` file read once to find its errors before any run."""
     for f in args.gains:
         _yaml(f, lambda path: load_parameters(path, "controller"))
-    return [_yaml(s, Scenario.load) for s in args.scenario]
+    scenarios = [_yaml(s, Scenario.load) for s in args.scenario]
+    return [sc.at_rate(args.rate) for sc in scenarios] if args.rate else scenarios
 
 
 def _writable(option: str, path, directory: bool = False) -> None:
@@ -137,6 +139,14 @@ def _demo(args) -> int:
     return 0 if s["ok"] else 1
 
 
+def _check(args) -> int:
+    from .check import run
+    _writable("--json", args.json)
+    for f in args.params:
+        _yaml(f, lambda path: load_parameters(path, "controller"))
+    return run(args)
+
+
 def _plot(args) -> int:
     from ..records.bag_reader import plot_bag
 
@@ -163,11 +173,22 @@ def main(argv=None) -> int:
                         " virtual CAN bus)")
     d.add_argument("--feedback", choices=["link", "motor"], default="link",
                    help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
-    d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
+    d.add_argument("--rate", default="auto", type=lambda v: v if v == "auto" else float(v),
+                   help="controller (and plant or bridge) rate, Hz; auto (default): the highest of the config's and"
+                        " 500, 250, 100 Hz that cfontsm check finds this computer holds now")
     d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
     d.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",
                    help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     d.set_defaults(func=_demo)
+    k = sub.add_parser("check", help="whether this computer holds the configured loop (a few seconds); exit 1 if not")
+    k.add_argument("--rate", type=float, help="rate_hz to check (default: config/controller.yaml's)")
+    k.add_argument("--state-timeout", type=float, help="state_timeout to check, s (default: the config's)")
+    k.add_argument("--controller", choices=list(CONTROLLERS), help="controller_type (default: the config's)")
+    k.add_argument("--params", action="append", default=[], help="controller parameter file over the config")
+    k.add_argument("--seconds", type=float, default=3.0, help="measured per rate tried (default 3)")
+    k.add_argument("--can", choices=["mit", "cia402"], help="also the bridge's cycle with emulated drives")
+    k.add_argument("--json", help="write the figures and verdicts to this JSON file")
+    k.set_defaults(func=_check)
     b = sub.add_parser("plot", help="tracking, error and torque plots from a recorded bag (without a"
                                     " /controller/reference, as in a plant's: positions and torques)")
     b.add_argument("bag", help="rosbag2 directory (cfontsm demo --record, or a node's record parameter; its"
@@ -181,6 +202,8 @@ def main(argv=None) -> int:
     c.add_argument("--gains", action="append", default=[],
                    help="parameter file with gains (repeatable); the order: the shipped gains, a scenario's"
                         " controllers: overrides, these files (the last wins), as cfontsm tune's searched gains")
+    c.add_argument("--rate", type=float, help="run every scenario at this control rate, Hz (its gains: that rate"
+                                              " band's shipped ones)")
     c.add_argument("--out", help="directory for CSV time series and PNG plots")
     c.add_argument("--json", help="write the metrics to this JSON file")
     c.set_defaults(func=_compare)
@@ -191,6 +214,7 @@ def main(argv=None) -> int:
     t.add_argument("--budget", type=int, default=120,
                    help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
+    t.add_argument("--rate", type=float, help="tune at this control rate, Hz (every scenario's period 1 / rate)")
     t.add_argument("--gains", action="append", default=[],
                    help="start from these gains (over the shipped ones); the order of a run's gains as in"
                         " compare: the shipped gains, a scenario's controllers: overrides, these files, the"

@@ -16,6 +16,23 @@ from .processes import drive_timeout_ms, ros_env, start_node, stop_node
 PLOTS = ("tracking.png", "errors.png", "torques.png")
 
 
+def auto_rate(controller_params, controller_type, state_timeout: float, emulate) -> tuple[float, float]:
+    """The rate the demo runs at: the highest that ``cfontsm check`` finds this computer holds
+    now (2 s per rate tried), and a state timeout no shorter than it recommends there."""
+    from .check import check, configured
+    rate, _, kind = configured(controller_params)
+    result = check(rate, state_timeout, controller_type or kind, seconds=2.0, can=emulate or "")
+    r = result["recommended"]
+    if r is None:
+        rate = result["probes"][-1]["probe"]["rate_hz"]
+        print(f"cfontsm check: no rate holds on this computer now; running at {rate:g} Hz all the same",
+              file=sys.stderr)
+        return rate, state_timeout
+    tried = ", ".join(f"{e['probe']['rate_hz']:g} Hz {'fits' if e['fits'] else 'does not fit'}" for e in result["probes"])
+    print(f"cfontsm check: {tried}; running at {r['rate_hz']:g} Hz", file=sys.stderr)
+    return r["rate_hz"], max(state_timeout, r["state_timeout"])
+
+
 def _check_alive(names, procs) -> None:
     dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
             for n, p in zip(names, procs) if p.poll() is not None]
@@ -34,6 +51,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     if not duration > 0:
         raise ValueError(f"--duration {duration:g}: must be > 0 s")
     ros_env()
+    if rate_hz == "auto":
+        rate_hz, state_timeout = auto_rate(controller_params, controller_type, state_timeout, emulate)
     cfg = config_dir()
     if plot_dir:  # a run that fails before its plots must not leave the last run's
         for name in PLOTS:
@@ -44,9 +63,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
                f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}"]
         arm += [f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else []
         procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
-    else:  # the same allowance for a stalled controller as for a stalled plant
-        procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}"])], \
-            ["sim_plant"]
+    else:  # the same allowance for a stalled controller as for a stalled plant; the plant at the loop's rate
+        plant = [f"command_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
+        procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)], ["sim_plant"]
     extra = [f"state_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
     if controller_type:
         extra.append(f"controller_type:={controller_type}")

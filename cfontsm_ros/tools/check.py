@@ -1,0 +1,251 @@
+"""``cfontsm check``: whether this computer holds the configured control loop, in a few seconds.
+
+A stand-in for the stack runs at the configured ``rate_hz``: this process runs a steady timer
+(the nodes' executor) whose callback runs the configured control law, as the controller's
+tick does, and publishes a JointState that a second process sends straight back. It measures
+the timer's rate and period, the law's compute per tick and the round trip, then judges them
+(:mod:`cfontsm_ros.runtime.capacity`): whether the rate and ``state_timeout`` fit, and if not,
+the highest rate that does and the timeouts to give the nodes. With ``--can``, also the
+bridge's cycle against emulated drives on a virtual bus (as ``emulated_arm`` runs it). Exits 0
+when the configuration fits, 1 when it does not.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+from ..config import config_dir, controller_gains, load_parameters
+from ..control import make_controller
+from ..control.trajectory import Sinusoids
+from ..runtime.capacity import Probe, candidate_rates, judge
+from .processes import ros_env
+
+PING, PONG = "cfontsm_check/ping", "cfontsm_check/pong"
+
+
+def _echo() -> None:
+    """The second process: every ping back as a pong, until stdin closes."""
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+    from sensor_msgs.msg import JointState
+
+    from ..nodes.common import STREAM_PUB, STREAM_SUB, make_executor
+
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = Node("cfontsm_check_echo")
+    pub = node.create_publisher(JointState, PONG, STREAM_PUB)
+    node.create_subscription(JointState, PING, pub.publish, STREAM_SUB)
+    ex = make_executor("events")
+    ex.add_node(node)
+    done = threading.Event()
+    threading.Thread(target=lambda: (sys.stdin.read(), done.set()), daemon=True).start()
+    print("ready", flush=True)
+    while not done.is_set():
+        ex.spin_once(timeout_sec=0.1)
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float = 1.0) -> Probe:
+    """Run the stand-in at ``rate_hz`` for ``seconds`` (after ``settle`` s of discovery)."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from sensor_msgs.msg import JointState
+
+    from ..nodes.common import STEADY, STREAM_PUB, STREAM_SUB, make_executor
+
+    env = ros_env()
+    echo = subprocess.Popen([sys.executable, "-m", "cfontsm_ros.tools.check", "--echo"], env=env,
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    ctx = Context()
+    rclpy.init(context=ctx)
+    try:
+        echo.stdout.readline()  # "ready": the child has its node
+        node = Node("cfontsm_check", context=ctx)
+        pub = node.create_publisher(JointState, PING, STREAM_PUB)
+        sent, back = {}, {}
+        node.create_subscription(JointState, PONG, lambda m: back.setdefault(m.header.frame_id, time.perf_counter()),
+                                 STREAM_SUB)
+        ctrl = make_controller(kind, controller_gains(kind, rate_hz=rate_hz), 2, 1.0 / rate_hz)
+        ref = Sinusoids([{"amplitude": [0.5, 0.4], "frequency_hz": [0.25, 0.4]}], [-1.0, 0.3])
+        msg = JointState(name=["joint1", "joint2"])
+        ticks, compute = [], []
+        measuring = [False]
+        pc = time.perf_counter
+
+        def tick():
+            a = pc()
+            t = a - t0
+            q_d, dq_d, ddq_d = ref.at(t)
+            q = [x - 1e-3 * math.sin(7.0 * t) for x in q_d]  # near the reference, as while tracking
+            ctrl.update_list(t, q, q_d, dq_d, ddq_d)
+            b = pc()
+            msg.position = q
+            msg.header.frame_id = str(len(ticks))
+            if measuring[0]:
+                sent[msg.header.frame_id] = pc()
+            pub.publish(msg)
+            ctrl.advance()
+            if measuring[0]:
+                ticks.append(a)
+                compute.append(b - a)
+
+        t0 = pc()
+        node.create_timer(1.0 / rate_hz, tick, clock=STEADY)
+        ex = make_executor("events", ctx)
+        ex.add_node(node)
+        end = pc() + settle
+        while pc() < end or not pub.get_subscription_count():
+            ex.spin_once(timeout_sec=0.05)
+            if pc() > end + 10.0:
+                raise RuntimeError("the echo process did not subscribe within 10 s")
+        measuring[0] = True
+        end = pc() + seconds
+        while pc() < end:
+            ex.spin_once(timeout_sec=0.05)
+        measuring[0] = False
+        drain = pc() + 0.2
+        while pc() < drain:
+            ex.spin_once(timeout_sec=0.02)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+        echo.stdin.close()
+        try:
+            echo.wait(10)
+        except subprocess.TimeoutExpired:
+            echo.kill()
+            echo.wait()
+    period = np.diff(np.array(ticks))
+    rtt = np.array([back[k] - s for k, s in sent.items() if k in back])
+    if len(period) < 10 or len(rtt) < 10:
+        raise RuntimeError(f"too few ticks ({len(period)}) or round trips ({len(rtt)}) measured")
+    us, ms = 1e6, 1e3
+    return Probe(rate_hz, float(1.0 / period.mean()), float(np.percentile(period, 99) * ms),
+                 float(period.max() * ms), float(np.percentile(compute, 50) * us),
+                 float(np.percentile(compute, 99) * us), float(np.percentile(rtt, 50) * ms),
+                 float(np.percentile(rtt, 99) * ms), float(rtt.max() * ms), len(sent) - len(rtt), len(sent))
+
+
+def probe_bridge(rate_hz: float, seconds: float, protocol: str) -> dict:
+    """The bridge's cycle against emulated drives of ``protocol`` in this process (the emulator
+    in a thread, as in ``emulated_arm``), paced at ``rate_hz``: cycle time and gap (ms)."""
+    from ..emulation.loopback import VirtualArm
+
+    arm = VirtualArm(protocol, rate_hz=rate_hz, feedback_timeout=1.0, enable_timeout=5.0)
+    zero = np.zeros(2)
+    try:
+        period, gaps, cost = 1.0 / rate_hz, [], []
+        pc = time.perf_counter
+        end, nxt, last = pc() + seconds + 0.5, pc(), None
+        while pc() < end:
+            nxt += period
+            time.sleep(max(0.0, nxt - pc()))
+            a = pc()
+            arm.bridge.cycle(time.monotonic(), zero)  # running, zero torque: every check, no motion
+            if arm.bridge.mode.value == "disabled" and np.isfinite(arm.bridge.sample.stamp):
+                arm.bridge.enable(True, time.monotonic())
+            if end - a < seconds:  # after half a second of start-up
+                cost.append(pc() - a)
+                if last is not None:
+                    gaps.append(a - last)
+                last = a
+        mode = arm.bridge.mode.value + (f" ({arm.bridge.cause})" if arm.bridge.cause else "")
+    finally:
+        arm.close()
+    return {"bridge_cycle_p50_us": float(np.percentile(cost, 50) * 1e6),
+            "bridge_cycle_p99_us": float(np.percentile(cost, 99) * 1e6),
+            "bridge_gap_max_ms": float(np.max(gaps) * 1e3), "bridge_mode": mode}
+
+
+def check(rate_hz: float, state_timeout: float, kind: str, seconds: float = 3.0, can: str = "") -> dict:
+    """Probe the configured rate, then lower ones until one fits; the verdicts as a dict."""
+    out = {"configured": {"rate_hz": rate_hz, "state_timeout": state_timeout, "controller_type": kind},
+           "probes": []}
+    recommended = None
+    for rate in candidate_rates(rate_hz):
+        p = probe(rate, seconds, kind)
+        if can:
+            p.extra = probe_bridge(rate, min(seconds, 2.0), can)
+        v = judge(p)
+        out["probes"].append({"probe": p.__dict__, "fits": v.rate_fits, "why": v.why,
+                              "oldest_state_s": v.oldest_state_s, "recommended_timeout_s": v.recommended_timeout_s})
+        if v.rate_fits:
+            recommended = (rate, v)
+            break
+    first = out["probes"][0]
+    out["fits"] = bool(first["fits"] and state_timeout > first["oldest_state_s"])
+    if recommended:
+        rate, v = recommended
+        out["recommended"] = {"rate_hz": rate, "state_timeout": v.recommended_timeout_s}
+    else:
+        out["recommended"] = None
+    return out
+
+
+def report(result: dict) -> str:
+    c = result["configured"]
+    lines = [f"cfontsm check: controller {c['controller_type']} at {c['rate_hz']:g} Hz, state_timeout "
+             f"{c['state_timeout']:g} s"]
+    for entry in result["probes"]:
+        p = entry["probe"]
+        lines += [f"  {p['rate_hz']:g} Hz, timer + law + JointState round trip to a second process:",
+                  f"    timer {p['achieved_hz']:.1f} Hz ({p['achieved_hz'] / p['rate_hz']:.1%}), period p99 "
+                  f"{p['period_p99_ms']:.2f} ms, max {p['period_max_ms']:.1f} ms",
+                  f"    law compute per tick p50 / p99 {p['compute_p50_us']:.0f} / {p['compute_p99_us']:.0f} µs",
+                  f"    round trip p50 / p99 / max {p['rtt_p50_ms']:.2f} / {p['rtt_p99_ms']:.2f} / "
+                  f"{p['rtt_max_ms']:.1f} ms, {p['lost']} of {p['sent']} not back"]
+        if p["extra"]:
+            e = p["extra"]
+            lines.append(f"    bridge cycle p50 / p99 {e['bridge_cycle_p50_us']:.0f} / {e['bridge_cycle_p99_us']:.0f} µs, "
+                         f"longest gap {e['bridge_gap_max_ms']:.1f} ms, running at zero torque: ended {e['bridge_mode']}")
+        lines.append(f"    {'fits' if entry['fits'] else 'does not fit: ' + '; '.join(entry['why'])}; a joint state "
+                     f"is up to {entry['oldest_state_s'] * 1e3:.1f} ms old at a tick here")
+    first = result["probes"][0]
+    timeout_ok = c["state_timeout"] > first["oldest_state_s"]
+    lines.append(f"  state_timeout {c['state_timeout']:g} s: {'fits' if timeout_ok else 'too short'} at "
+                 f"{c['rate_hz']:g} Hz (a state up to {first['oldest_state_s'] * 1e3:.1f} ms old)")
+    r = result["recommended"]
+    if r is None:
+        lines.append(f"  no rate down to {result['probes'][-1]['probe']['rate_hz']:g} Hz fits this computer now")
+    else:
+        lines.append(f"  recommended: rate_hz {r['rate_hz']:g}, state_timeout {r['state_timeout']:g} (and the plant's "
+                     f"or bridge's command_timeout and feedback_timeout the same)")
+    lines.append("  verdict: " + ("the configuration fits" if result["fits"] else "the configuration does NOT fit"))
+    return "\n".join(lines)
+
+
+def configured(params=()) -> tuple[float, float, str]:
+    """``(rate_hz, state_timeout, controller_type)`` of config/controller.yaml with ``params``
+    files on top."""
+    values = load_parameters(config_dir() / "controller.yaml", "controller")
+    for f in params:
+        values.update(load_parameters(f, "controller"))
+    return float(values.get("rate_hz", 1000.0)), float(values.get("state_timeout", 0.02)), \
+        values.get("controller_type", "cfontsm")
+
+
+def run(args) -> int:
+    rate, timeout, kind = configured(args.params)
+    rate = args.rate or rate
+    timeout = args.state_timeout or timeout
+    result = check(rate, timeout, args.controller or kind, args.seconds, args.can or "")
+    print(report(result))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=2)
+    return 0 if result["fits"] else 1
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] == ["--echo"]:
+        _echo()
