@@ -19,19 +19,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
-import subprocess
 import sys
 import time
 
+from with_hog import start_hog, stop_hog
+
 from cfontsm_ros.tools.demo import demo
-
-
-def start_hog() -> subprocess.Popen:
-    cpu = os.cpu_count() - 1
-    hog = subprocess.Popen([sys.executable, "-c", "while True: pass"])
-    os.sched_setaffinity(hog.pid, {cpu})
-    return hog
 
 
 def main():
@@ -59,8 +52,7 @@ def main():
                     print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
     finally:
         if hog is not None:
-            os.kill(hog.pid, signal.SIGTERM)
-            hog.wait()
+            stop_hog(hog)
     print(f"busy stack ({'no hog' if args.no_hog else 'a CPU hog on CPU ' + str(os.cpu_count() - 1)}, "
           f"{args.duration:g} s runs, {time.strftime('%Y-%m-%d %H:%M')})")
     print(f"  {'stack':<7} {'asked':>6} {'target':>7} {'reached':>8} {'overruns':>10} {'RMSE mrad':>16}  ok")

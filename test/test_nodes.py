@@ -333,7 +333,9 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
 
     from cfontsm_ros.nodes.common import STREAM_PUB
 
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    # 0.5 s: the test's commands come from Python beside a loaded plant; a good one must not go
+    # stale between the last send and the joint state read
+    nodes("sim_plant", [CFG / "sim_plant.yaml"], ["command_timeout:=0.5"])
     pub = rec.node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
 
     def applied_after(cmd, age=0.0, why=""):
@@ -365,7 +367,7 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
                          (dict(good, effort=[1.0]), "2 names but 1 efforts"),
                          (dict(name=["joint2", "joint1", "wrist"], effort=[0.5, 1.0, 2.0]), "unknown joint(s) ['wrist']")):
             assert applied_after(bad, why=why) == [0.0, 0.0], bad
-        assert applied_after(good, age=0.5, why="ms old") == [0.0, 0.0]  # 500 ms old: stale
+        assert applied_after(good, age=1.0, why="ms old") == [0.0, 0.0]  # 1 s old: stale
         assert applied_after(good, age=-30.0, why="in the future") == [0.0, 0.0]  # 30 s ahead: never stale, refused
     finally:
         rec.node.destroy_publisher(pub)

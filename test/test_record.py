@@ -129,7 +129,9 @@ def test_node_record_parameter_and_sigkill(tmp_path):
     from cfontsm_ros.config import config_dir
     from cfontsm_ros.tools.processes import ros_env, start_node, stop_node
     ros_env()
-    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={tmp_path / 'plant_bag'}"])
+    rate = stack_rate()
+    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={tmp_path / 'plant_bag'}",
+                                                                        f"rate_hz:={rate}"])
     try:
         deadline = time.monotonic() + 30
         while not (tmp_path / "plant_bag" / "metadata.yaml").exists():   # the first second is done
@@ -142,10 +144,12 @@ def test_node_record_parameter_and_sigkill(tmp_path):
         t_kill = time.time_ns()
         os.kill(pid, signal.SIGKILL)
         with Reader(tmp_path / "plant_bag") as r:
-            end = r.end_time
+            start, end = r.start_time, r.end_time
             counts = {c.topic: c.msgcount for c in r.connections}
         assert (t_kill - end) / 1e9 < 1.5, (t_kill - end) / 1e9   # all but about the last second
-        assert counts["/joint_states"] > 1500, counts
+        span = (end - start) / 1e9
+        # what a loaded plant published in the span recorded: most of one state per period
+        assert span > 1.5 and counts["/joint_states"] > 0.5 * rate * span, (span, counts)
     finally:
         assert stop_node(plant) == 0
 
@@ -162,7 +166,7 @@ def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
     from cfontsm_ros.tools.processes import ros_env, start_node
     ros_env()
     bag = tmp_path / "plant_bag"
-    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={bag}"])
+    plant = start_node("sim_plant", [config_dir() / "sim_plant.yaml"], [f"record:={bag}", f"rate_hz:={stack_rate()}"])
     try:
         deadline = time.monotonic() + 30
         while not (bag / "metadata.yaml").exists():
@@ -177,7 +181,7 @@ def test_recorder_stops_and_closes_its_bag_when_its_node_is_killed(tmp_path):
         assert time.monotonic() < deadline, "the recorder outlived its node"
         time.sleep(0.1)
     with Reader(bag) as r:
-        assert {c.topic: c.msgcount for c in r.connections}["/joint_states"] > 500
+        assert {c.topic: c.msgcount for c in r.connections}["/joint_states"] > 0.3 * stack_rate()  # over its first second
     gone = subprocess.run([sys.executable, "-m", "cfontsm_ros.nodes.recorder", "--ros-args",
                            "-p", f"path:={tmp_path / 'b2'}",
                            "-p", "parent_pid:=999999999"], env=ros_env(), capture_output=True, text=True, timeout=60)

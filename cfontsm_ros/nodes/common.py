@@ -175,7 +175,13 @@ def hold_cpu_dma_latency(node, latency_us: int, path: str = CPU_DMA_LATENCY) -> 
 def make_executor(kind: str, context=None):
     if kind == "events":
         from rclpy.experimental.events_executor import EventsExecutor
-        return EventsExecutor(context=context)
+        # its constructor enables faulthandler on sys.stderr, which needs a file descriptor: under
+        # a capture of sys.stderr (pytest's, a GUI's) give it the process's own
+        stderr, sys.stderr = sys.stderr, sys.__stderr__
+        try:
+            return EventsExecutor(context=context)
+        finally:
+            sys.stderr = stderr
     from rclpy.executors import SingleThreadedExecutor
     return SingleThreadedExecutor(context=context)
 

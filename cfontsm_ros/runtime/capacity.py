@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-RATES = (1000.0, 500.0, 250.0, 100.0)  # Hz
+RATES = (1000.0, 500.0, 250.0)  # Hz: the rate bands that have gains (config.RATE_BANDS)
 MIN_RATE_SHARE = 0.97
 MAX_PERIOD_P99 = 2.0   # periods
 COMPUTE_SHARE = 0.5
