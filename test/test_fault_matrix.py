@@ -24,6 +24,8 @@ def test_plant_stopped_100_ms_then_continued(rec, nodes):
     rec.spin_for(0.5)
     d = diag(rec)
     assert d["mode"] == "fault" and "stale" in d["cause"], d
+    # the recovery is what follows, not the 80 ms: a stall of a loaded machine must not fault it
+    assert set_params(rec, {"state_timeout": 0.5})[0][0].successful
     enable(rec)
     rec.spin_for(1.0)
     assert diag(rec)["mode"] == "running"
