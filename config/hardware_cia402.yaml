@@ -16,7 +16,7 @@
     ratio: [66.0, 66.0]          # gearhead 33 x pulley 2, motor turns per joint turn
     offset: [0.0, 0.0]           # rad, motor side, at joint zero
     drive_timeout_ms: 100        # RPDO1 event timer 0x1400:05: the drive signals EMCY 0x8250 when commands
-                                 # stop; set its fault reaction to remove torque (README, "Safety")
+                                 # stop; set its fault reaction to remove torque (docs/hardware.md, "Safety")
     cia402:
       counts_per_rev: [16384, 16384]                 # 0x6064 increments per motor turn
       velocity_factor: [0.10471976, 0.10471976]      # rad/s per unit of 0x606C (rpm)

@@ -4,7 +4,7 @@ Arguments: bridge_params (a hardware YAML, default config/hardware_mit.yaml; see
 config/hardware_cia402.yaml), controller_type (default cfontsm; it overrides
 config/controller.yaml's). Both nodes start disabled: enable the bridge (`ros2 service call
 /bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its diagnostics, then enable the
-controller (`/controller/enable`). See the README's hardware checklist.
+controller (`/controller/enable`). See the bring-up checklist in docs/hardware.md.
 """
 
 import os

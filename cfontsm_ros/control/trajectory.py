@@ -14,7 +14,8 @@ from bisect import bisect_right
 from functools import cached_property
 from pathlib import Path
 
-# make_interp_spline at import: loaded in a trajectory callback, it held the loop 190 ms
+# make_interp_spline at import: scipy.interpolate loaded by the first trajectory callback would
+# hold the control loop for the whole import (a tenth of a second or more)
 import numpy as np
 from scipy.interpolate import make_interp_spline
 

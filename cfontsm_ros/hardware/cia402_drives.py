@@ -35,8 +35,8 @@ from ..can.cia402_objects import EMCY_SIZE, NMT_OPERATIONAL, RPDO1, RPDO1_COM, S
 from .drives import Drives
 
 # s a drive gets to leave fault after reset_faults(): one leaves within ms of the reset edge;
-# 0.5 s also covers a stall of this process, the bus or the emulated drives (335 ms seen on
-# the 2-core test machine). Meanwhile no torque goes out (the bridge needs every drive enabled).
+# 0.5 s also covers a stall of a few hundred ms of this process, the bus or the emulated drives,
+# as a loaded host can have. Meanwhile no torque goes out (the bridge needs every drive enabled).
 RESET_WINDOW = 0.5
 STOP_TRIES = 3      # sends of each disable frame, and of the SYNC after them, at stop()
 FAULT_STATES = (State.FAULT, State.FAULT_REACTION_ACTIVE)
