@@ -57,6 +57,19 @@ def _layer(module: str) -> str:
     return parts[1] if len(parts) > 1 else ""
 
 
+def import_graph() -> str:
+    """The subpackages' imports of each other as a mermaid flowchart (an arrow: imports), the
+    block docs/structure.md shows. ``python test/test_layout.py`` prints it."""
+    edges = sorted({(_layer(m), _layer(t)) for m, targets in _graph().items() for t in targets
+                    if _layer(m) and _layer(t) and _layer(m) != _layer(t)})
+    return "\n".join(["```mermaid", "flowchart TD", *(f"    {a} --> {b}" for a, b in edges), "```"])
+
+
+def test_the_structure_doc_shows_the_import_graph():
+    assert import_graph() in (ROOT / "docs" / "structure.md").read_text(), \
+        "docs/structure.md: the import graph is stale; python test/test_layout.py prints it"
+
+
 def test_each_subpackage_imports_only_what_it_may():
     bad = []
     for mod, targets in _graph().items():
@@ -98,3 +111,7 @@ def test_the_layers_below_the_nodes_import_no_ros():
     code = blocker + "".join(f"import {m}\n" for m in modules)
     p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr[-2000:]
+
+
+if __name__ == "__main__":
+    print(import_graph())
