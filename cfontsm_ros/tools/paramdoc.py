@@ -28,19 +28,14 @@ from .processes import ros_env
 BEGIN = "<!-- BEGIN parameter tables: python -m cfontsm_ros.tools.paramdoc --write docs/nodes.md -->"
 END = "<!-- END parameter tables -->"
 
-# node -> (module under cfontsm_ros.nodes, class, parameters set for its construction here)
+# node (and its module under cfontsm_ros.nodes) -> (class, parameters set for its construction here)
 NODES = {
-    "controller": ("controller", "ControllerNode", {}),
-    "sim_plant": ("sim_plant", "SimPlantNode", {}),
-    "bridge": ("bridge", "BridgeNode", {"can.interface": "virtual", "can.channel": "paramdoc"}),
-    "drive_emulator": ("drive_emulator", "DriveEmulatorNode", {"can.interface": "virtual", "can.channel": "paramdoc"}),
-    "recorder": ("recorder", "RecorderNode", {"path": None}),  # None: a new directory in a temporary one
+    "controller": ("ControllerNode", {}),
+    "sim_plant": ("SimPlantNode", {}),
+    "bridge": ("BridgeNode", {"can.interface": "virtual", "can.channel": "paramdoc"}),
+    "drive_emulator": ("DriveEmulatorNode", {"can.interface": "virtual", "can.channel": "paramdoc"}),
+    "recorder": ("RecorderNode", {"path": None}),  # None: a new directory in a temporary one
 }
-
-# ParameterType (rcl_interfaces/msg/ParameterType) -> name
-TYPES = {1: "bool", 2: "integer", 3: "double", 4: "string", 5: "byte[]", 6: "bool[]", 7: "integer[]",
-         8: "double[]", 9: "string[]"}
-
 
 def _fmt(value) -> str:
     """A default as a parameter file would write it."""
@@ -59,6 +54,12 @@ def _default(name: str, value) -> str:
     if name == "cpu_affinity" and list(value) == list(range(os.cpu_count())):
         return "all CPUs"  # declared as every CPU of the machine it runs on
     return _fmt(value)
+
+
+def _type(d) -> str:
+    from rclpy.parameter import Parameter
+
+    return Parameter.Type(d.type).name.lower().replace("_array", "[]")  # DOUBLE_ARRAY -> double[]
 
 
 def _range(d) -> str:
@@ -104,23 +105,23 @@ def collect() -> dict[str, list[tuple]]:
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
         args = ["--ros-args"]  # node-name:parameter:=value, as -p on each node's command line
-        for node_name, (_, _, sets) in NODES.items():
+        for node_name, (_, sets) in NODES.items():
             for k, v in sets.items():
                 args += ["-p", f"{node_name}:{k}:={v if v is not None else Path(tmp) / node_name}"]
         rclpy.init(args=args)
         try:
             probe = Node("paramdoc_probe")
-            rclpy_own = {name for name, _ in probe.get_parameters_by_prefix("").items()}  # on any node
+            rclpy_own = set(probe.get_parameters_by_prefix(""))  # what rclpy declares on any node
             probe.destroy_node()
-            for node_name, (module, cls_name, _) in NODES.items():
-                cls = getattr(importlib.import_module(f"cfontsm_ros.nodes.{module}"), cls_name)
+            for node_name, (cls_name, _) in NODES.items():
+                cls = getattr(importlib.import_module(f"cfontsm_ros.nodes.{node_name}"), cls_name)
                 record: dict = {}
                 with _declarations(record):
                     node = cls()
                 try:
                     names = [n for (owner, n) in record if owner == node_name and n not in rclpy_own]
                     out[node_name] = [
-                        (name, TYPES.get(d.type, str(d.type)), _default(name, record[(node_name, name)]), _range(d),
+                        (name, _type(d), _default(name, record[(node_name, name)]), _range(d),
                          "yes" if d.read_only else "", d.description)
                         for name, d in zip(names, node.describe_parameters(names))]
                 finally:
