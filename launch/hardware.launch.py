@@ -5,7 +5,7 @@ config/hardware_cia402.yaml), controller_type (default cfontsm; it overrides
 config/controller.yaml's), rate_hz (controller and bridge, default 1000.0; `cfontsm check` on the
 arm's computer tells what it holds). Both nodes start disabled: enable the bridge (`ros2 service call
 /bridge/enable std_srvs/srv/SetBool "{data: true}"`), check its diagnostics, then enable the
-controller (`/controller/enable`). See the README's hardware checklist.
+controller (`/controller/enable`). See the bring-up checklist in docs/hardware.md.
 """
 
 import os
