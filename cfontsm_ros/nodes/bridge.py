@@ -3,8 +3,10 @@
 Each cycle of a steady timer at ``rate_hz`` it takes the feedback that arrived, publishes
 ``joint_states`` (joint side: rad, rad/s, N m; stamped with the bus time of the newest
 feedback), takes the newest ``motor_torque_cmd`` if it is fresh, finite and names only known
-joints, limits it and sends it. Services ``~/enable`` (SetBool), ``~/reset_fault`` and, for
-MIT motors, ``~/set_zero`` (Trigger). Safety logic: :mod:`cfontsm_ros.hardware.bridge`.
+joints, limits it and sends it; only ``commanders`` may command (:mod:`.access`), and more
+than a few commands while a foreign publisher is there are a fault. Services ``~/enable``
+(SetBool), ``~/reset_fault`` and, for MIT motors, ``~/set_zero`` (Trigger), answered for
+``operators`` only. Safety logic: :mod:`cfontsm_ros.hardware.bridge`.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from ..hardware.bridge import Bridge
 from ..hardware.drives import drives_class
 from ..runtime.checks import Mode
 from ..runtime.stats import LoopStats
+from .access import Guard, check_publishers, declare_commanders, declare_operators, diagnostics
 from .common import (
     STEADY,
     STREAM_PUB,
@@ -79,6 +82,8 @@ class BridgeNode(Node):
         if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
+        self.commanders = declare_commanders(self, "motor_torque_cmd")
+        self.guard = Guard(self, declare_operators(self))
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
 
@@ -111,10 +116,11 @@ class BridgeNode(Node):
         self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.create_service(SetBool, "~/enable", self._on_enable)
-        self.create_service(Trigger, "~/reset_fault", self._on_reset_fault)
+        self._check_commanders()
+        self.guard.service(SetBool, "~/enable", self._on_enable)
+        self.guard.service(Trigger, "~/reset_fault", self._on_reset_fault)
         if drives.can_set_zero:
-            self.create_service(Trigger, "~/set_zero", self._on_set_zero)
+            self.guard.service(Trigger, "~/set_zero", self._on_set_zero)
         self._msg = JointState(name=hw.joints)
         self.create_timer(1.0 / self.rate_hz, self._cycle, clock=STEADY)
         self.create_timer(0.1, self._check_commanders, clock=STEADY)
@@ -139,15 +145,18 @@ class BridgeNode(Node):
 
     # -- inputs and services -----------------------------------------------------------------
     def _on_cmd(self, msg: JointState) -> None:
-        self._cmd, self._cmd_at = msg, time.monotonic()
+        c = self.commanders
+        if c.admit(self._sub_cmd.get_publisher_count()):
+            self._cmd, self._cmd_at = msg, time.monotonic()
+        elif c.fault:
+            self.bridge.fault(c.fault)
 
     def _check_commanders(self) -> None:
         topic = self._sub_cmd.topic_name  # as remapped: graph queries take a name as it is
-        n = self.count_publishers(topic)
-        if n > 1 and self.bridge.mode is not Mode.FAULT:
-            infos = self.get_publishers_info_by_topic(topic)
-            who = sorted({f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos})
-            self.bridge.fault(f"{n} publishers on {topic} (two commanders): {who}")
+        who = check_publishers(self, self._sub_cmd, self.commanders)
+        if len(who) > 1 and self.bridge.mode is not Mode.FAULT:
+            self.bridge.fault(f"{len(who)} publishers on {topic} (two commanders): "
+                              f"{sorted({w or 'unnamed' for w in who})}")
 
     def _on_enable(self, request, response):
         response.success, response.message = self.bridge.enable(request.data, time.monotonic())
@@ -156,6 +165,7 @@ class BridgeNode(Node):
 
     def _on_reset_fault(self, request, response):
         response.success, response.message = self.bridge.reset_fault()
+        self.commanders.forgive()
         self._logged_mode = self.bridge.mode
         self.get_logger().info(f"reset_fault: {response.message}")
         return response
@@ -198,10 +208,15 @@ class BridgeNode(Node):
         clock). Checked in every mode, so the diagnostics' ``command`` says whether usable
         commands arrive before an enable too, and after a run whether they still do."""
         b = self.bridge
-        if self._cmd is None:
+        if not self.commanders.trusted(self._sub_cmd.get_publisher_count()):
+            b.command_issue, tau = self.commanders.issue, None
+            if self.commanders.check_due(now):
+                self._check_commanders()
+        elif self._cmd is None:
             return None
-        c = self._cmd
-        tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9, now - self._cmd_at)
+        else:
+            c = self._cmd
+            tau = b.check_command(c.name, c.effort, _stamp(c), ros_now.nanoseconds * 1e-9, now - self._cmd_at)
         if b.mode is not Mode.RUNNING:
             return None
         if tau is None:
@@ -239,7 +254,8 @@ class BridgeNode(Node):
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
                       unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
                       internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
-                      saturated_cycles=b.saturated_cycles, **loop_values(s))
+                      saturated_cycles=b.saturated_cycles, **diagnostics(self.commanders, self.guard),
+                      **loop_values(s))
         why = b.cause or (f"zero torque, {b.command_issue}" if bus_level != level else "")
         statuses = [status(self, "bus", bus_level, b.mode.value + (f": {why}" if why else ""), values)]
         for i, nid in enumerate(d.ids):

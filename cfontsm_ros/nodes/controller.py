@@ -4,8 +4,9 @@ Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``motor_torque_c
 (sensor_msgs/JointState: ``name`` and ``effort`` in N m, joint side), ``~/reference``
 (JointState: position q_d, velocity dq_d, effort ddq_d), ``~/state`` (Float64MultiArray, rows
 e (rad), s (rad/s), N_hat (N m), labelled in its layout) and ``/diagnostics``. Services:
-``~/enable`` (std_srvs/SetBool). Topic ``~/joint_trajectory`` (trajectory_msgs/JointTrajectory)
-replaces the built-in reference while running. Parameters: see the README.
+``~/enable`` (std_srvs/SetBool), answered for ``operators`` only (:mod:`.access`). Topic
+``~/joint_trajectory`` (trajectory_msgs/JointTrajectory) replaces the built-in reference while
+running. Parameters: see the README.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from ..control import CONTROLLERS
 from ..runtime.checks import Mode
 from ..runtime.controller_loop import SIGNALS, TDE_TORQUE, ControllerLoop, JointSample
 from ..runtime.stats import LoopStats
+from .access import Guard, declare_operators, diagnostics
 from .common import (
     STEADY,
     STREAM_PUB,
@@ -66,6 +68,7 @@ class ControllerNode(Node):
             "torque the TDE takes as applied: effort (the joint state's, when it has one) or command "
             "(this node's own clamped output)", constraints=f"one of {list(TDE_TORQUE)}"))
         declare_loop_parameters(self)
+        self.guard = Guard(self, declare_operators(self))
         p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))
         p("reference.amplitude", [0.5, 0.4][: self.n], descriptor("built-in reference amplitude, rad"))
         p("reference.frequency_hz", [0.25, 0.4][: self.n], descriptor("built-in reference frequency, Hz"))
@@ -98,7 +101,7 @@ class ControllerNode(Node):
         self._pub_ref = self.create_publisher(JointState, "~/reference", STREAM_PUB)
         self._pub_state = self.create_publisher(Float64MultiArray, "~/state", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.create_service(SetBool, "~/enable", self._on_enable)
+        self.guard.service(SetBool, "~/enable", self._on_enable)
         self._cmd = JointState(name=self.joints)
         self._ref = JointState(name=self.joints)
         self._stamp = self._cmd.header.stamp = self._ref.header.stamp = Time()  # set per tick
@@ -197,7 +200,8 @@ class ControllerNode(Node):
     def _diagnostics(self) -> None:
         s = self._stats.summary()
         level, message, values = self.loop.status(s["rate_hz"])
-        values.update(loop_values(s), steady_time_s=f"{time.perf_counter():.6f}")  # when ticks were counted
+        values.update(loop_values(s), **diagnostics(None, self.guard),
+                      steady_time_s=f"{time.perf_counter():.6f}")  # when ticks were counted
         publish_diagnostics(self, self._pub_diag, [status(self, "loop", level, message, values)])
 
     def safe_stop(self) -> None:

@@ -2,10 +2,12 @@
 
 On a steady timer at ``rate_hz`` it applies the newest ``motor_torque_cmd`` (sensor_msgs/
 JointState, ``effort`` in N m, joints matched by name) if it is fresh, finite and complete,
-else zero torque (also while two nodes publish commands); steps the plant model; and
+else zero torque (also while two nodes publish commands, or one not in ``commanders``:
+:mod:`.access`); steps the plant model; and
 publishes ``joint_states`` (position from the encoder model, velocity as a drive reports it,
 effort the torque applied). ``~/reset``
-(std_srvs/Trigger) puts the arm back at rest at ``initial_q``. Diagnostics on /diagnostics.
+(std_srvs/Trigger, for ``operators`` only) puts the arm back at rest at ``initial_q``.
+Diagnostics on /diagnostics.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from std_srvs.srv import Trigger
 from ..plant import Actuator, Encoder, reference_arm
 from ..runtime.checks import JointMap
 from ..runtime.stats import LoopStats
+from .access import Guard, check_publishers, declare_commanders, declare_operators, diagnostics
 from .common import (
     STEADY,
     STREAM_PUB,
@@ -63,6 +66,8 @@ class SimPlantNode(Node):
             raise ValueError(f"parameter 'initial_q' = {self.q0.tolist()}: needs 2 finite angles, rad")
         if scales["stiffness_scale"] <= 0 or scales["inertia_scale"] <= 0:
             raise ValueError("parameters 'stiffness_scale' and 'inertia_scale' must be > 0")
+        self.commanders = declare_commanders(self, "motor_torque_cmd")
+        self.guard = Guard(self, declare_operators(self))
 
         self.dt = 1.0 / self.rate_hz
         self.plant = reference_arm(**scales)
@@ -80,7 +85,8 @@ class SimPlantNode(Node):
         self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.create_service(Trigger, "~/reset", self._on_reset)
+        self._count_commanders()
+        self.guard.service(Trigger, "~/reset", self._on_reset)
         self._msg = JointState(name=self.joints)
         self.create_timer(self.dt, self._tick, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
@@ -105,19 +111,24 @@ class SimPlantNode(Node):
         return response
 
     def _count_commanders(self) -> None:
-        self._commanders = self.count_publishers(self._sub_cmd.topic_name)  # as remapped
+        self._commanders = len(check_publishers(self, self._sub_cmd, self.commanders))
 
     def _on_cmd(self, msg: JointState) -> None:
-        self._cmd = msg
+        if self.commanders.admit(self._sub_cmd.get_publisher_count()):
+            self._cmd = msg
 
     def _command(self) -> np.ndarray:
         """The newest command as joint torques, or zero with the reason in ``_cause``."""
         msg = self._cmd
-        if msg is None:
-            return np.zeros(2)
         try:
             if self._commanders > 1:
                 raise ValueError(f"{self._commanders} publishers on {self._sub_cmd.topic_name} (two commanders)")
+            if not self.commanders.trusted(self._sub_cmd.get_publisher_count()):
+                if self.commanders.check_due(time.monotonic()):
+                    self._count_commanders()
+                raise ValueError(self.commanders.issue)
+            if msg is None:
+                raise ValueError("no command yet")
             if len(msg.effort) != len(msg.name):
                 raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
             age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
@@ -167,7 +178,7 @@ class SimPlantNode(Node):
         level = "warn" if self._cause else "ok"
         values = dict(target_rate_hz=f"{self.rate_hz:g}", **loop_values(s),
                       plant_steps=self._steps, steps_dropped=self._dropped, zero_torque_ticks=self._zero_ticks,
-                      command=self._cause or "fresh",
+                      command=self._cause or "fresh", **diagnostics(self.commanders, self.guard),
                       saturated=bool(np.any(np.abs(self._applied) >= self.actuator.limit)))
         publish_diagnostics(self, self._pub_diag, [status(self, "plant", level, self._cause or "tracking commands", values)])
 
