@@ -27,6 +27,7 @@ PROTOCOLS = ("mit", "cia402")
 # (and for over 300 ms, three CiA 402 heartbeats of 100 ms: seen as "no heartbeat for 301 ms")
 SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0", "cia402.heartbeat_ms:=500"]
 DRIVE_SLACK = ["drive_timeout_ms:=2000"]  # the drives' own watchdog on the master
+COMMANDER = ["bridge:commanders:=[/cfontsm_demo]"]  # this module's observer commands the bridge
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +48,8 @@ def hardware():
     procs = []
 
     def start(protocol, extra=(), emulator_extra=()):
-        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + list(extra), DRIVE_SLACK + list(emulator_extra)))
+        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + COMMANDER + list(extra),
+                                    DRIVE_SLACK + list(emulator_extra)))
         return procs
 
     yield start
@@ -236,9 +238,11 @@ class InProcess:
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
         self._thread.start()
-        # timeouts over a stall of this machine (150 ms seen): no test here is about them
+        # timeouts over a stall of this machine (150 ms seen): no test here is about them; the
+        # module's observer publishes commands in this domain, and is allowed to
         params = {"protocol": protocol, "can.interface": "virtual", "can.channel": channel, "drive_timeout_ms": 2000,
-                  "torque_limit": [2.0, 2.0], "feedback_timeout": 0.5, "command_timeout": 0.5, **params}
+                  "torque_limit": [2.0, 2.0], "feedback_timeout": 0.5, "command_timeout": 0.5,
+                  "commanders": ["/controller", "/cfontsm_demo"], **params}
         self.overrides = [Parameter(k, value=v) for k, v in params.items()]
         self.node = None
 

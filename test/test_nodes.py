@@ -332,7 +332,7 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
 
     from cfontsm_ros.nodes.common import STREAM_PUB
 
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("sim_plant", [CFG / "sim_plant.yaml"], ["commanders:=[/cfontsm_demo]"])  # this test commands it
     pub = rec.node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
 
     def applied_after(cmd, age=0.0, why=""):

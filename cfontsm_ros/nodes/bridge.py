@@ -213,6 +213,7 @@ class BridgeNode(Node):
             if self.commanders.check_due(now):
                 self._check_commanders()
         elif self._cmd is None:
+            b.command_issue = "no command yet"
             return None
         else:
             c = self._cmd
