@@ -10,6 +10,8 @@ controller:
     tracking_error_limit: 0.25   # rad; |q_d - q| over it is a fault (following error), 0 = none
     tde_torque: effort           # effort (the joint state's) | command (this node's own output)
     autostart: false             # else call ~/enable
+    operators: [/cfontsm_demo, /_ros2cli_requester_std_srvs_SetBool, /_ros2cli_requester_std_srvs_Trigger]
+                                 # who may call ~/enable (ros2 service call; fully qualified node names)
     reference:                   # built-in reference, blended in from the pose at enable
       amplitude: [0.5, 0.4]      # rad
       frequency_hz: [0.25, 0.4]  # Hz

@@ -34,6 +34,9 @@ bridge:
     clock_skew: 0.005              # s a command's stamp may be ahead of this host's clock
     feedback_timeout: 0.02         # s; a drive silent this long is a fault
     enable_timeout: 1.0            # s
+    commanders: [/controller]      # whose motor_torque_cmd is obeyed (fully qualified node names)
+    operators: [/cfontsm_demo, /_ros2cli_requester_std_srvs_SetBool, /_ros2cli_requester_std_srvs_Trigger]
+                                   # who may call ~/enable, ~/reset_fault, ~/set_zero (ros2 service call)
 
 drive_emulator:
   ros__parameters:

@@ -14,3 +14,6 @@ sim_plant:
     encoder_resolution_deg: 0.009
     noise_std_deg: 0.0
     seed: 0
+    commanders: [/controller]    # whose motor_torque_cmd is applied (fully qualified node names)
+    operators: [/cfontsm_demo, /_ros2cli_requester_std_srvs_SetBool, /_ros2cli_requester_std_srvs_Trigger]
+                                 # who may call ~/reset (ros2 service call)

@@ -28,8 +28,10 @@ def generate_launch_description():
         # no name=: it would rename both nodes of the process (bridge, drive_emulator), and
         # the hardware file's sections are by those names
         Node(package="cfontsm_ros", executable="emulated_arm", output="screen",
-             parameters=[hardware, {"feedback": LaunchConfiguration("feedback")}]),
+             parameters=[hardware, {"feedback": LaunchConfiguration("feedback")}],
+             ros_arguments=["--enclave", "/cfontsm_ros/emulated_arm"]),
         Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
              parameters=[os.path.join(cfg, "controller.yaml"),
-                         {"controller_type": LaunchConfiguration("controller_type"), "autostart": False}]),
+                         {"controller_type": LaunchConfiguration("controller_type"), "autostart": False}],
+             ros_arguments=["--enclave", "/cfontsm_ros/controller"]),
     ])

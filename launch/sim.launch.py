@@ -20,9 +20,10 @@ def generate_launch_description():
         DeclareLaunchArgument("controller_type", default_value="cfontsm"),
         DeclareLaunchArgument("autostart", default_value="false"),
         Node(package="cfontsm_ros", executable="sim_plant", name="sim_plant", output="screen",
-             parameters=[os.path.join(cfg, "sim_plant.yaml")]),
+             parameters=[os.path.join(cfg, "sim_plant.yaml")], ros_arguments=["--enclave", "/cfontsm_ros/sim_plant"]),
         Node(package="cfontsm_ros", executable="controller", name="controller", output="screen",
              parameters=[os.path.join(cfg, "controller.yaml"),
                          {"controller_type": LaunchConfiguration("controller_type"),
-                          "autostart": LaunchConfiguration("autostart")}]),
+                          "autostart": LaunchConfiguration("autostart")}],
+             ros_arguments=["--enclave", "/cfontsm_ros/controller"]),
     ])

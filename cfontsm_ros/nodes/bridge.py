@@ -154,9 +154,9 @@ class BridgeNode(Node):
     def _check_commanders(self) -> None:
         topic = self._sub_cmd.topic_name  # as remapped: graph queries take a name as it is
         who = check_publishers(self, self._sub_cmd, self.commanders)
-        if len(who) > 1 and self.bridge.mode is not Mode.FAULT:
-            self.bridge.fault(f"{len(who)} publishers on {topic} (two commanders): "
-                              f"{sorted({w or 'unnamed' for w in who})}")
+        # a publisher not named yet (its commands are dropped meanwhile) is named in the cause first
+        if len(who) > 1 and None not in who and self.bridge.mode is not Mode.FAULT:
+            self.bridge.fault(f"{len(who)} publishers on {topic} (two commanders): {sorted(set(who))}")
 
     def _on_enable(self, request, response):
         response.success, response.message = self.bridge.enable(request.data, time.monotonic())
