@@ -249,6 +249,12 @@ class InProcess:
     def start(self):
         from cfontsm_ros.nodes.bridge import BridgeNode
         self.node = BridgeNode(context=self.ctx, parameter_overrides=self.overrides)
+        # the node is never spun: check the graph until it names the publishers in this domain
+        # (the module's observer), so no test here begins while commands are dropped for that
+        end = time.monotonic() + 10.0
+        while self.node.commanders.issue and time.monotonic() < end:
+            time.sleep(0.05)
+            self.node._check_commanders()
         return self.node
 
     def run(self, seconds, tau=None):
