@@ -334,8 +334,8 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
     from cfontsm_ros.nodes.common import STREAM_PUB
 
     # 0.5 s: the test's commands come from Python beside a loaded plant; a good one must not go
-    # stale between the last send and the joint state read
-    nodes("sim_plant", [CFG / "sim_plant.yaml"], ["command_timeout:=0.5"])
+    # stale between the last send and the joint state read. It commands the plant itself.
+    nodes("sim_plant", [CFG / "sim_plant.yaml"], ["command_timeout:=0.5", "commanders:=[/cfontsm_demo]"])
     pub = rec.node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
 
     def applied_after(cmd, age=0.0, why=""):
