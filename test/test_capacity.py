@@ -37,13 +37,13 @@ def test_each_rule_names_what_did_not_fit(kw, why):
 
 
 def test_a_slow_rate_is_recommended_at_least_five_periods():
-    v = judge(probe(rate_hz=100.0, achieved_hz=100.0, period_p99_ms=10.5, period_max_ms=11.0))
-    assert v.rate_fits and v.recommended_timeout_s >= 0.05
+    v = judge(probe(rate_hz=250.0, achieved_hz=250.0, period_p99_ms=4.2, period_max_ms=4.5, rtt_max_ms=1.0))
+    assert v.rate_fits and v.recommended_timeout_s == pytest.approx(0.020)   # 5 periods over 2 x 9 ms
 
 
 def test_rates_tried_go_down_through_the_bands():
-    assert candidate_rates(1000.0) == [1000.0, 500.0, 250.0, 100.0]
-    assert candidate_rates(400.0) == [400.0, 250.0, 100.0]
+    assert candidate_rates(1000.0) == [1000.0, 500.0, 250.0]
+    assert candidate_rates(400.0) == [400.0, 250.0]
 
 
 def test_every_rate_band_has_gains_for_every_controller():
