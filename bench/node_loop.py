@@ -94,7 +94,7 @@ def measure(kind: str, seconds: float, rate: float, priority: int, pin: bool = F
     extra = [f"executor:={kind}", f"rate_hz:={rate}", f"thread_priority:={priority}",
              f"middleware_priority:={middleware}"]
     plant = start_node("sim_plant", extra=extra + [f"cpu_affinity:={rest}"])
-    # 50 ms state timeout, as the demo: this VM stalls a process for over 20 ms now and then, and
+    # 50 ms state timeout, as the demo: a loaded 2-core host stalls a process for over 20 ms now and then, and
     # a faulted controller's compute is no longer the law's
     ctrl = start_node("controller", extra=extra + [f"cpu_affinity:={loop}", "state_timeout:=0.05",
                                                    f"cpu_dma_latency:={dma_latency}"])

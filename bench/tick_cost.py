@@ -115,7 +115,7 @@ def main():
     args = p.parse_args()
     ros_env()
     # The state fed in stands still while the reference moves: no following error to judge.
-    # A state timeout of 1 s: a stall of this machine between feeding and ticking is not a fault
+    # A state timeout of 1 s: a stall of the host between feeding and ticking is not a fault
     # here (the checks run the same code either way).
     rclpy.init(args=["--ros-args", "-p", f"controller_type:={args.controller}", "-p", "tracking_error_limit:=0.0",
                      "-p", "state_timeout:=1.0", "-p", "reference.ramp_s:=60.0"])  # blend: all the run

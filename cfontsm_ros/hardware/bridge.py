@@ -157,7 +157,7 @@ class Bridge:
                 return f
         # the bridge itself stalled while the drives could make torque: nobody watched them, and
         # past their own timeout they removed it (MIT motors may need enabling again)
-        # (disabled, a stall is harmless; at start-up this machine has stalled 335 ms)
+        # (disabled, a stall is harmless, and a host can stall hundreds of ms at start-up)
         if self.mode is Mode.RUNNING and self._gap > self._late[0]:
             return f"bridge cycle {self._gap * 1e3:.1f} ms after the last: {self._late[1]}"
         j = self.jmap.joints

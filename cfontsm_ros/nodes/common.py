@@ -191,7 +191,7 @@ def run(node_factory, args=None) -> int:
     the context still valid, so the node can send its last (safe) command, then exit 0.
     The signal handler only sets a flag that the loop reads between two ``spin_once``: an
     exception raised from it could land inside rclpy's message conversion and come out as
-    some other error (seen: a RuntimeError from pybind11, exit 1).
+    some other error (e.g. a RuntimeError from pybind11, exit 1).
     A node that cannot start (bad parameters or parameter file) exits 1 with the reason on stderr.
     ``node_factory`` may return a list of nodes to spin in one process: one loop runs them all,
     with the last node's :data:`LOOP_PARAMETERS` (a warning names another's that differ), and

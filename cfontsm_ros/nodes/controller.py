@@ -81,7 +81,7 @@ class ControllerNode(Node):
             "largest |ddq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s^2", 0.1, 1e4))
         p("trajectory.max_points", 200, descriptor(
             "most points a ~/joint_trajectory may have, else it is rejected (it is checked between two "
-            "ticks: about 10 µs per point here)", constraints=">= 1"))
+            "ticks: about 10 µs per point)", constraints=">= 1"))
         for kind, cls in CONTROLLERS.items():
             defaults = controller_gains(kind, rate_hz=self.rate_hz)
             for spec in cls.GAINS:

@@ -72,7 +72,7 @@ class Commanders(AllowList):
     ``limit`` of them came while a foreign publisher was named (since start or :meth:`forgive`).
     Times ``now`` in s, any steady clock."""
 
-    GRACE = 5.0     # s a publisher may stay unnamed (its node's name comes later: 1 s seen) before it is foreign
+    GRACE = 5.0     # s a publisher may stay unnamed (its node's name comes later, up to about 1 s) before it is foreign
     RECHECK = 0.02  # s between graph checks while commands are dropped
 
     def __init__(self, names, topic: str, limit: int = 10):
