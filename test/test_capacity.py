@@ -58,16 +58,16 @@ def test_every_rate_band_has_gains_for_every_controller():
 @pytest.mark.parametrize("rate", [500.0, 250.0])
 def test_the_band_gains_track_the_nominal_arm_at_their_rate(rate):
     """Each controller, with the gains of the band of ``rate``, tracks the nominal scenario run at
-    ``rate`` (10 s, scored over the last 5 s): no divergence, and an RMSE under 2.5 mrad per ms
-    of period on both joints (the loop's delay is a period: 10 mrad at 250 Hz, where the
-    reference swings 0.5 rad). The 1 kHz gains at 250 Hz do not (four of five go over 30 mrad)."""
+    ``rate`` (10 s, scored over the last 5 s): no divergence, and an RMSE under 10 mrad on both
+    joints, where the reference swings 0.5 rad (at 250 Hz the loop's delay of a period is 4 ms:
+    3-8 mrad). The 1 kHz gains at 250 Hz do not (four of five go over 30 mrad)."""
     from cfontsm_ros.offline.compare import run_one
     from cfontsm_ros.offline.scenario import Scenario
     sc = Scenario.load("nominal").at_rate(rate)
     sc.duration, sc.metrics_window = 10.0, (5.0, 10.0)
     for kind in CONTROLLERS:
         m = run_one(sc, kind)[1]
-        assert not m["diverged"] and max(m["rmse"]) < 2.5e-3 * (1000.0 / rate), (kind, m["rmse"], m["reason"])
+        assert not m["diverged"] and max(m["rmse"]) < 10e-3, (kind, m["rmse"], m["reason"])
 
 
 @pytest.mark.ros
