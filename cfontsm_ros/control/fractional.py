@@ -74,6 +74,11 @@ def _grid(window: int, tol: float, horizon: int) -> tuple[np.ndarray, float]:
     return np.exp(np.concatenate(([u_min - h], u))), h
 
 
+def mode_rates(window: int = DEFAULT_WINDOW, tol: float = DEFAULT_TOL, horizon: int = DEFAULT_HORIZON) -> np.ndarray:
+    """The tail modes' decay per sample, ``r_i = exp(-s_i)``: the same for every order."""
+    return np.exp(-_grid(window, tol, horizon)[0])
+
+
 @lru_cache(maxsize=64)
 def _tail(order: float, window: int, tol: float, horizon: int) -> tuple[np.ndarray, np.ndarray]:
     """Rates ``r_i = exp(-s_i)`` and coefficients ``c_i`` with ``w_j ~ sum_i c_i r_i^j``."""
@@ -110,6 +115,30 @@ def _check_tail(order, c, window, tol, horizon):
         raise ValueError(f"exponential tail of order {order} misses tol {tol}: {err:.3g}")
 
 
+def coefficients(order: float, scale: float, dt: float, window: int = DEFAULT_WINDOW,
+                 tol: float = DEFAULT_TOL, horizon: int = DEFAULT_HORIZON) -> np.ndarray:
+    """One signal's weights, shape (2, 1 + window + m): row 0 gives the output, row 1 the rate,
+    each as a dot product with the signal's state ``[x_out, window oldest..newest, z_1..z_m]``
+    (x_out the sample that left the window last step, z_i the tail modes, see
+    :class:`GrunwaldLetnikov`); ``scale`` multiplies both."""
+    r, c = _tail(order, window, tol, horizon)
+    cw = c * r**window  # tail starts at j = window: z_i = sum_m r_i^m x_{k-window-m}
+    w = gl_weights(order, window)
+    coef = np.zeros((2, 1 + window + r.size))
+    # y = sum_j w_j x_{k-j} + sum_i cw_i (r_i z_i + x_out)
+    coef[0, 1:window + 1] = w[::-1]
+    coef[0, 0] = cw.sum()
+    coef[0, window + 1:] = cw * r
+    # y_k - y_{k-1} with the same coefficients: window weights differenced, x_out leaves
+    dw = np.diff(w, prepend=0.0)
+    coef[1, 1:window + 1] = dw[::-1]
+    coef[1, 0] = cw.sum() - w[-1]
+    coef[1, window + 1:] = cw * (r - 1.0)
+    coef[0] *= scale * dt ** -order
+    coef[1] *= scale * dt ** (-order - 1.0)
+    return coef
+
+
 class GrunwaldLetnikov:
     """Streaming GL operator on n signals, each with its own order in (-1, 1), order != 0.
 
@@ -135,7 +164,7 @@ class GrunwaldLetnikov:
         self.horizon = int(horizon)
         orders = np.atleast_1d(np.asarray(orders, dtype=float))
         self.n = orders.size
-        self._r = np.exp(-_grid(self.window, self.tol, self.horizon)[0])
+        self._r = mode_rates(self.window, self.tol, self.horizon)
         n, nw, m = self.n, self.window, self._r.size
         # One flat state, laid out so that advance() is five numpy calls on contiguous memory
         # (on a few signals each costs about a microsecond, strided or broadcast ones twice
@@ -163,28 +192,13 @@ class GrunwaldLetnikov:
             if not (np.isfinite(a) and -1.0 < a < 1.0 and a != 0.0):
                 raise ValueError(f"order must be in (-1, 0) or (0, 1), got {a!r}")
         n, nw, m = self.n, self.window, self._r.size
-        coef = np.zeros((self.n, 2, 1 + nw + m))
-        for i, a in enumerate(orders):
-            r, c = _tail(float(a), nw, self.tol, self.horizon)
-            cw = c * r**nw  # tail starts at j = window: z_i = sum_m r_i^m x_{k-window-m}
-            w = gl_weights(a, nw)
-            # y = sum_j w_j x_{k-j} + sum_i cw_i (r_i z_i + x_out)
-            coef[i, 0, 1:nw + 1] = w[::-1]
-            coef[i, 0, 0] = cw.sum()
-            coef[i, 0, nw + 1:] = cw * r
-            # y_k - y_{k-1} with the same coefficients: window weights differenced, x_out leaves
-            dw = np.diff(w, prepend=0.0)
-            coef[i, 1, 1:nw + 1] = dw[::-1]
-            coef[i, 1, 0] = cw.sum() - w[-1]
-            coef[i, 1, nw + 1:] = cw * (r - 1.0)
-            coef[i, 0] *= scale[i] * self.dt ** -a
-            coef[i, 1] *= scale[i] * self.dt ** (-a - 1.0)
+        coef = [coefficients(float(a), float(c), self.dt, nw, self.tol, self.horizon) for a, c in zip(orders, scale)]
         # Rows: outputs, then rates. Signal i's columns in the flat state: its x_out, its
         # entry of each window sample, its modes (dense: the cost grows as n^2, fine for a few).
         matrix = np.zeros((2 * n, self._state.size))
         for i in range(n):
             cols = np.concatenate(([i], n + i + n * np.arange(nw), n + nw * n + i * m + np.arange(m)))
-            matrix[i, cols], matrix[n + i, cols] = coef[i, 0], coef[i, 1]
+            matrix[i, cols], matrix[n + i, cols] = coef[i]
         self.orders, self._scale, self._coef = orders, scale, matrix  # only once every tail is built
         newest = [nw * n + i for i in range(n)]  # the newest sample's columns: w_0 per signal
         self._w0, self._w0_rate = matrix[:n, newest].diagonal().tolist(), matrix[n:, newest].diagonal().tolist()

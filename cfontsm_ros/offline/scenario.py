@@ -22,7 +22,8 @@ _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "di
          "reference", "sensors", "initial", "controllers"}
 # the keys each section may have (a misspelt one would be ignored, its default used unseen)
 _SECTION_KEYS = {
-    "plant": {"payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit", "actuator"},
+    "plant": {"payload", "stiffness_scale", "friction_scale", "damping_scale", "inertia_scale", "torque_limit",
+              "actuator"},
     "plant.actuator": {"mode", "delay_steps", "lag_s"},
     "disturbance": {"sinusoids", "steps"},
     "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
@@ -173,8 +174,11 @@ class Scenario:
         sections = {k: [{f: _numbers(v, f"disturbance.{k}[{i}].{f}") for f, v in item.items()}
                         for i, item in enumerate(self.disturbance.get(k) or ())] for k in ("sinusoids", "steps")}
         dist = Disturbance(sections["sinusoids"], sections["steps"])
-        plant = reference_arm(*(_float(p.get(k, d), f"plant.{k}") for k, d in (
-            ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))), dist)
+        plant = reference_arm(
+            _float(p.get("payload", 0.0), "plant.payload"),
+            *(_numbers(p.get(k, 1.0), f"plant.{k}") for k in ("stiffness_scale", "friction_scale")),
+            _float(p.get("inertia_scale", 1.0), "plant.inertia_scale"), dist,
+            damping_scale=_numbers(p.get("damping_scale", 1.0), "plant.damping_scale"))
         plant.reset(self.q0)
         return plant
 

@@ -13,7 +13,8 @@ class Actuator:
     """``apply(tau_cmd, dt) -> tau_m`` (N m, joint side).
 
     ``mode``: ``none`` (the clamped command), ``delay`` (the clamped command of
-    ``delay_steps`` periods earlier) or ``lag`` (first-order lag of time constant ``lag_s`` s).
+    ``delay_steps`` periods earlier, then a first-order lag of time constant ``lag_s`` s if
+    ``lag_s`` > 0: a loop delay ahead of a drive's current loop) or ``lag`` (the lag alone).
     """
 
     def __init__(self, limit, mode: str = "none", lag_s: float = 0.0, delay_steps: int = 1):
@@ -21,6 +22,8 @@ class Actuator:
             raise ValueError(f"actuator mode must be one of {MODES}, got {mode!r}")
         if mode == "lag" and not lag_s > 0:
             raise ValueError(f"actuator lag_s must be > 0 s for mode 'lag', got {lag_s!r}")
+        if not lag_s >= 0:
+            raise ValueError(f"actuator lag_s must be >= 0 s, got {lag_s!r}")
         if mode == "delay" and not (int(delay_steps) == delay_steps and delay_steps >= 1):
             raise ValueError(f"actuator delay_steps must be an integer >= 1, got {delay_steps!r}")
         self.limit = np.asarray(limit, float)
@@ -37,7 +40,7 @@ class Actuator:
         if self.mode == "delay":
             self._queue.append(tau)
             tau = self._queue.pop(0)
-        elif self.mode == "lag":
+        if self.mode == "lag" or self.mode == "delay" and self.lag_s > 0:
             self._held = self._held + (1.0 - math.exp(-dt / self.lag_s)) * (tau - self._held)
             tau = self._held
         return tau

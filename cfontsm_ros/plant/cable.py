@@ -155,15 +155,28 @@ class CableDrivenArm:
         self.t += dt
 
 
-def reference_arm(payload: float = 0.0, stiffness_scale: float = 1.0, friction_scale: float = 1.0,
-                  inertia_scale: float = 1.0, disturbance=None, substeps: int = 2) -> CableDrivenArm:
+def reference_arm(payload: float = 0.0, stiffness_scale=1.0, friction_scale=1.0,
+                  inertia_scale: float = 1.0, disturbance=None, substeps: int = 2,
+                  damping_scale=1.0) -> CableDrivenArm:
     """The reference arm, optionally changed: a payload (kg) at the tip of link 2, and scale
-    factors on the cable stiffness Ks, on friction (Fc, Fv) and on every inertia (link masses
-    and inertias, J)."""
+    factors on the cable stiffness Ks, on friction (Fc, Fv), on damping (Dm, Ds) and on every
+    inertia (link masses and inertias, J). The stiffness, friction and damping scales may be
+    one number or one per joint."""
     arm = TwoLinkArm().scaled(inertia_scale).with_payload(payload)
     c = CableParameters()
-    cable = replace(c, Ks=tuple(stiffness_scale * x for x in c.Ks),
-                    Fc=tuple(friction_scale * x for x in c.Fc),
-                    Fv=tuple(friction_scale * x for x in c.Fv),
+    ks, fr, dmp = (_per_joint(v) for v in (stiffness_scale, friction_scale, damping_scale))
+    cable = replace(c, Ks=_times(ks, c.Ks), Fc=_times(fr, c.Fc), Fv=_times(fr, c.Fv),
+                    Dm=_times(dmp, c.Dm), Ds=_times(dmp, c.Ds),
                     J=tuple(inertia_scale * x for x in c.J))
     return CableDrivenArm(arm, cable, disturbance, substeps)
+
+
+def _per_joint(scale) -> tuple:
+    v = [float(x) for x in np.ravel(scale)]
+    if len(v) not in (1, 2):
+        raise ValueError(f"a scale is one number or one per joint (2), got {scale!r}")
+    return tuple(v * 2 if len(v) == 1 else v)
+
+
+def _times(scale: tuple, values: tuple) -> tuple:
+    return tuple(a * b for a, b in zip(scale, values))

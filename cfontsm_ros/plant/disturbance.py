@@ -33,6 +33,17 @@ class Disturbance:
                 d[j] += v[j]
         return d
 
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """``tau_d`` at each of the times ``t`` (s, shape (K,)), shape (K, n): the same sums,
+        in the same order, as a call per time."""
+        t = np.asarray(t, float)
+        d = np.zeros((t.size, self.n))
+        for amp, w, phase in self._sin:
+            d += np.sin(w * t + phase)[:, None] * amp
+        for t_k, v in self._steps:
+            d += (t >= t_k)[:, None] * np.asarray(v)
+        return d
+
 
 def _per_joint(v, n):
     v = [float(x) for x in np.ravel(v)]
