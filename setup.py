@@ -30,6 +30,7 @@ setup(
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
+        (f"share/{PACKAGE}/config/families", glob("config/families/*.yaml")),
     ],
     install_requires=["numpy>=1.24", "scipy>=1.10", "PyYAML>=6", "matplotlib>=3.6",
                       "python-can>=4.3", "python-can-remote>=0.3", "canopen>=2.3", "rosbags>=0.10"],

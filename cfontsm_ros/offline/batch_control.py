@@ -16,10 +16,11 @@ import math
 
 import numpy as np
 
-from ..control import make_controller
+from ..control import CONTROLLERS, make_controller
 from ..control.controllers import CFONTSM, PID, TDCPD, FONTSMDerivative, FONTSMIntegral
-from ..control.tde import TimeDelayEstimator
 from ..control.fractional import DEFAULT_HORIZON, DEFAULT_TOL, DEFAULT_WINDOW, coefficients, mode_rates
+from ..control.gains import validate
+from ..control.tde import TimeDelayEstimator
 
 _TERMS = {CFONTSM: ("derivative", "integral"), FONTSMIntegral: ("integral",),
           FONTSMDerivative: ("derivative",), TDCPD: (), PID: ()}
@@ -69,10 +70,11 @@ class BatchController:
     :func:`~cfontsm_ros.control.make_controller` takes, torque limit included)."""
 
     def __init__(self, kind: str, gain_sets: list, dt: float):
-        ref = [make_controller(kind, g, 2, dt) for g in gain_sets]
-        self.kind, self.dt, self.n = kind, float(dt), len(ref)
-        self._cls = type(ref[0])
-        self.g = {k: np.array([c.gains[k] for c in ref]).T for k in ref[0].gains}  # (2, B)
+        make_controller(kind, gain_sets[0], 2, dt)  # the kind, dt and one set checked as a controller would
+        self._cls = CONTROLLERS[kind]
+        checked = [validate(self._cls.GAINS, g, 2) for g in gain_sets]
+        self.kind, self.dt, self.n = kind, float(dt), len(checked)
+        self.g = {k: np.array([c[k] for c in checked]).T for k in checked[0]}  # (2, B)
         self._high = self.g["torque_limit"]
         self._low = -self._high
         self._terms = _TERMS[self._cls]
@@ -84,7 +86,7 @@ class BatchController:
             scales = np.stack([self.g[names[t][0]] for t in self._terms])
             self._bank = BatchGL(orders.ravel(), scales.ravel(), dt)  # the defaults, as Manifold's
         if issubclass(self._cls, TDCPD) or self._terms:
-            self._rate = np.array([TimeDelayEstimator.filter_rate(c.gains["tde_cutoff_hz"]) for c in ref]).T
+            self._rate = np.array([TimeDelayEstimator.filter_rate(c["tde_cutoff_hz"]) for c in checked]).T
         self.reset()
 
     def reset(self) -> None:

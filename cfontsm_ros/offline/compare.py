@@ -1,4 +1,4 @@
-"""The offline comparison: every controller on every scenario, tables, CSV, plots, JSON."""
+"""The offline comparison: every controller on every scenario or family, tables, CSV, plots, JSON."""
 
 from __future__ import annotations
 
@@ -10,6 +10,9 @@ from pathlib import Path
 import numpy as np
 
 from ..control import CONTROLLERS
+from . import paired
+from .family import Family
+from .lockstep import evaluate
 from .metrics import metrics
 from .scenario import Scenario
 from .sim import Run, simulate
@@ -84,4 +87,56 @@ def table(name: str, entry: dict) -> str:
             f" {1e3 * max(m['max_abs_error']):>8.3f} {1e3 * sum(m['itae']):>8.2f}"
             f" {max(m['rms_torque']):>8.3f} {max(m['chattering']):>8.3f}"
             f" {sum(m['time_saturated']):>6.2f}{mark}{div}")
+    return "\n".join(lines)
+
+
+def compare_family(family: Family, kinds: list[str] | None, gain_files=(), out_dir=None, workers=None,
+                   reference: str = "cfontsm") -> dict:
+    """Every controller on every plant of ``family`` (the same plants and noise seeds for each):
+    per controller the median, p90 and worst per-plant RMSE and its wins, and each controller's
+    paired differences from ``reference`` (:mod:`.paired`); a table on stdout, a box plot
+    ``<out_dir>/<family>_rmse.png``. Returns the JSON-ready result with every per-plant figure."""
+    kinds = kinds or list(CONTROLLERS)
+    scenarios = family.scenarios()
+    result = {"name": family.name, "description": family.description, "seed": family.seed,
+              "ranges": family.ranges, "metrics_window": list(family.base.metrics_window),
+              "plants": [{"name": sc.name, "seed": family.seed + i, "draws": family.draws(i)}
+                         for i, sc in enumerate(scenarios)],
+              "controllers": {}}
+    rmse = {}
+    for kind in kinds:
+        t0 = time.perf_counter()
+        ms = evaluate(kind, [{}], scenarios, gain_files, workers)[0]
+        print(f"{family.name} / {kind}: {len(ms)} plants in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+        rmse[kind] = paired.plant_rmse(ms)
+        result["controllers"][kind] = {"summary": paired.summary(rmse[kind]), "plants": ms}
+    for kind, n in paired.wins(rmse).items():
+        result["controllers"][kind]["wins"] = n
+    ref = reference if reference in rmse else kinds[0]
+    result["paired"] = {"reference": ref, "against": {k: paired.paired(rmse[ref], rmse[k]) for k in kinds if k != ref}}
+    print(family_table(result))
+    if out_dir is not None:
+        from .plots import plot_family
+        plot_family(Path(out_dir) / f"{family.name}_rmse.png", result)
+    return result
+
+
+def family_table(result: dict) -> str:
+    """The family's summary and paired differences as text tables (mrad)."""
+    n = len(result["plants"])
+    lines = [f"\nfamily {result['name']}: {result['description']} ({n} plants, per-plant RMSE = mean of the"
+             f" joints over {result['metrics_window']} s)",
+             f"{'controller':<18} {'median':>8} {'p90':>8} {'worst':>8} {'mean':>8} {'wins':>5} {'diverged':>8}",
+             f"{'':<18} {'mrad':>8} {'mrad':>8} {'mrad':>8} {'mrad':>8}"]
+    for kind, c in result["controllers"].items():
+        s = c["summary"]
+        lines.append(f"{kind:<18} {1e3 * s['median']:>8.3f} {1e3 * s['p90']:>8.3f} {1e3 * s['worst']:>8.3f}"
+                     f" {1e3 * s['mean']:>8.3f} {c['wins']:>5} {s['diverged']:>8}")
+    p = result["paired"]
+    lines.append(f"\n{p['reference']} minus each (mrad; negative: {p['reference']} lower), paired bootstrap 95 % CI"
+                 " (* the CI excludes zero):")
+    for kind, d in p["against"].items():
+        cells = [f"{name} {1e3 * d[name]['difference']:+.3f} [{1e3 * d[name]['ci'][0]:+.3f}, {1e3 * d[name]['ci'][1]:+.3f}]"
+                 f"{'*' if d[name]['excludes_zero'] else ' '}" for name in ("median", "worst", "mean")]
+        lines.append(f"  vs {kind:<18} " + "  ".join(cells))
     return "\n".join(lines)

@@ -34,8 +34,11 @@ def simulate_columns(kind: str, columns: list[tuple[dict, Scenario]], gain_files
     dt, duration = scenarios[0].dt, scenarios[0].duration
     if any(sc.dt != dt or sc.duration != duration for sc in scenarios):
         raise ValueError("the scenarios of one batch must share dt and duration")
-    ctrls = [sc.controller(kind, gain_files, g) for g, sc in columns]
-    law = BatchController(kind, [c.gains for c in ctrls], dt)
+    merged = {}  # per scenario, the gains a run merges under the searched ones (files read once)
+    for sc in scenarios:
+        if id(sc) not in merged:
+            merged[id(sc)] = dict(sc.controller(kind, gain_files).gains)
+    law = BatchController(kind, [{**merged[id(sc)], **g} for g, sc in columns], dt)
     k_max = int(round(duration / dt))
     t = np.arange(k_max) * dt
     plant = BatchArm([sc.make_plant() for sc in scenarios], dt, k_max)
@@ -72,6 +75,7 @@ def simulate_columns(kind: str, columns: list[tuple[dict, Scenario]], gain_files
     return out
 
 
+MAX_COLUMNS = 256  # per batch: past this the arithmetic dominates, and memory grows (~1 MB per column and 10 s)
 _POOL: dict = {}
 
 
@@ -92,7 +96,8 @@ def evaluate(kind: str, gain_sets: list[dict], scenarios: list[Scenario], gain_f
     """The metrics of every gain set (searched gains, as :meth:`Scenario.controller` takes)
     on every scenario: ``result[i][j]`` is gain set i on scenario j. The pairs are split in
     contiguous chunks over ``workers`` processes (default :func:`default_workers`; 1 = in this
-    process), each chunk one lockstep batch per (dt, duration) the scenarios have."""
+    process), each chunk one lockstep batch (of at most :data:`MAX_COLUMNS`) per (dt, duration)
+    the scenarios have."""
     workers = default_workers() if workers is None else int(workers)
     columns = [(g, sc) for g in gain_sets for sc in scenarios]
     groups: dict = {}
@@ -100,7 +105,7 @@ def evaluate(kind: str, gain_sets: list[dict], scenarios: list[Scenario], gain_f
         groups.setdefault((sc.dt, sc.duration), []).append(i)
     tasks = []
     for idx in groups.values():
-        per = -(-len(idx) // max(1, min(workers, len(idx))))
+        per = min(MAX_COLUMNS, -(-len(idx) // max(1, min(workers, len(idx)))))
         tasks += [idx[i:i + per] for i in range(0, len(idx), per)]
     jobs = [(kind, [columns[i] for i in task], tuple(gain_files)) for task in tasks]
     if workers <= 1 or len(jobs) == 1:

@@ -120,3 +120,27 @@ def plot_summary(path: Path, result: dict) -> Path:
         ax.legend(fontsize=8, ncol=min(len(kinds), 5))
     fig.suptitle("RMSE over each scenario's metrics window, per joint")
     return _save(fig, path)
+
+
+def plot_family(path: Path, result: dict) -> Path:
+    """A box per controller of the per-plant RMSE (mrad, log axis) over a family, every plant a
+    dot; diverged runs are counted under the box, not drawn."""
+    kinds = list(result["controllers"])
+    fig = Figure(figsize=(1.6 * len(kinds) + 2, 4.2))
+    ax = fig.subplots()
+    data = []
+    for kind in kinds:
+        r = np.array([np.inf if m["diverged"] else np.mean(m["rmse"]) for m in result["controllers"][kind]["plants"]])
+        data.append(MRAD * r[np.isfinite(r)])
+    ax.boxplot(data, whis=(0, 100), widths=0.5)
+    rng = np.random.default_rng(0)
+    for i, d in enumerate(data, 1):
+        ax.plot(i + rng.uniform(-0.12, 0.12, d.size), d, ".", color="0.35", ms=4)
+    labels = [f"{k}\n({result['controllers'][k]['summary']['diverged']} diverged)"
+              if result["controllers"][k]["summary"]["diverged"] else k for k in kinds]
+    ax.set_xticks(range(1, len(kinds) + 1), labels)
+    ax.set_yscale("log")
+    ax.set_ylabel("RMSE per plant, mean of joints (mrad)")
+    ax.grid(axis="y", alpha=0.3, which="both")
+    ax.set_title(f"family {result['name']}: {len(result['plants'])} plants (whiskers: best and worst)")
+    return _save(fig, path)

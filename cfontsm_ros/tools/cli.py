@@ -2,8 +2,8 @@
 
     cfontsm demo [--duration 20] [--json F] [--emulate mit|cia402] [--record DIR]
     cfontsm plot BAG [--out DIR]
-    cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
-    cfontsm tune --controller NAME --scenario FILE --budget N --seed S --out FILE
+    cfontsm compare --scenario nominal [--scenario FILE ...] [--family test ...] [--controllers a,b] --out DIR [--json F]
+    cfontsm tune --controller NAME (--scenario FILE ... | --family train) --budget N --seed S --out FILE
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import yaml
 
 from ..config import load_parameters
 from ..control import CONTROLLERS, ControlError
+from ..offline.family import Family
 from ..offline.scenario import Scenario
 
 
@@ -47,7 +48,11 @@ def _inputs(args) -> list[Scenario]:
     """The scenarios, with each ``--gains`` file read once to find its errors before any run."""
     for f in args.gains:
         _yaml(f, lambda path: load_parameters(path, "controller"))
-    return [_yaml(s, Scenario.load) for s in args.scenario]
+    return [_yaml(s, Scenario.load) for s in args.scenario or ()]
+
+
+def _families(args) -> list[Family]:
+    return [_yaml(f, Family.load) for f in args.family or ()]
 
 
 def _writable(option: str, path, directory: bool = False) -> None:
@@ -80,12 +85,17 @@ def _out_dir(path) -> None:
 
 
 def _compare(args) -> int:
-    from ..offline.compare import compare
+    from ..offline.compare import compare, compare_family
 
-    scenarios = _inputs(args)
+    scenarios, families = _inputs(args), _families(args)
+    if not (scenarios or families):
+        raise ValueError("give at least one --scenario or --family")
     _out_dir(args.out)
     _writable("--json", args.json)
-    result = compare(scenarios, _kinds(args.controllers), args.gains, args.out)
+    kinds = _kinds(args.controllers)
+    result = compare(scenarios, kinds, args.gains, args.out) if scenarios else {}
+    if families:
+        result["families"] = {f.name: compare_family(f, kinds, args.gains, args.out, args.workers) for f in families}
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return 0
@@ -95,23 +105,32 @@ def _tune(args) -> int:
     from ..offline.tune import tune
 
     _kinds(args.controller)
-    scenarios = _inputs(args)
+    scenarios, families = _inputs(args), _families(args)
+    if bool(scenarios) == bool(families) or len(families) > 1:
+        raise ValueError("give one or more --scenario, or one --family")
     _writable("--out", args.out)
-    r = tune(args.controller, scenarios, args.budget, args.seed, args.gains)
+    _writable("--json", args.json)
+    on = families[0].scenarios() if families else scenarios
+    r = tune(args.controller, on, args.budget, args.seed, args.gains, optimizer=args.optimizer,
+             family=bool(families), workers=args.workers)
     m = r["metrics"]
     command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
+    where = (f"family {families[0].name} ({families[0].plants} plants, mean + worst 20 %)" if families
+             else f"{', '.join(s.name for s in scenarios)} (worst of them)")
     header = [
         f"# Gains of the {args.controller} controller (ROS 2 parameter file; --params-file).",
         f"# Made by: {command}",
-        f"# Tuned on {', '.join(s.name for s in scenarios)} (worst of them) with seed {args.seed} and"
+        f"# Tuned on {where} by {args.optimizer} with seed {args.seed} and"
         f" {r['runs']} evaluations: objective {r['start_score']:.4g} at the start -> {r['score']:.4g};",
-        f"# worst scenario: RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
+        f"# worst {'plant' if families else 'scenario'}: RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
         f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
     ]
     gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
     body = {"controller": {"ros__parameters": {args.controller: gains}}}
     Path(args.out).write_text("\n".join(header) + "\n"
                               + yaml.safe_dump(body, sort_keys=False, default_flow_style=None))
+    if args.json:
+        Path(args.json).write_text(json.dumps({k: v for k, v in r.items() if k != "metrics"}, indent=2))
     if r["improved"]:
         print(f"{args.controller}: objective {r['start_score']:.4g} -> {r['score']:.4g}; wrote {args.out}")
     else:
@@ -175,8 +194,12 @@ def main(argv=None) -> int:
     b.add_argument("--out", default="plots", help="directory for the plots (default plots)")
     b.set_defaults(func=_plot)
     c = sub.add_parser("compare", help="every controller on every scenario: table, CSV, plots")
-    c.add_argument("--scenario", action="append", required=True,
+    c.add_argument("--scenario", action="append",
                    help="scenario YAML, or the name of a shipped one (repeat for more)")
+    c.add_argument("--family", action="append",
+                   help="family YAML, or the name of a shipped one (train, test): every plant, with median / p90 /"
+                        " worst RMSE, wins and paired bootstrap intervals (repeat for more)")
+    c.add_argument("--workers", type=int, help="processes for the family runs (default: one per core)")
     c.add_argument("--controllers", help=f"comma-separated subset of {','.join(CONTROLLERS)}")
     c.add_argument("--gains", action="append", default=[],
                    help="parameter file with gains (repeatable); the order: the shipped gains, a scenario's"
@@ -186,8 +209,14 @@ def main(argv=None) -> int:
     c.set_defaults(func=_compare)
     t = sub.add_parser("tune", help="search one controller's gains (same method for all)")
     t.add_argument("--controller", required=True, choices=list(CONTROLLERS))
-    t.add_argument("--scenario", action="append", required=True,
+    t.add_argument("--scenario", action="append",
                    help="scenario YAML or shipped name; repeat to tune for the worst of several")
+    t.add_argument("--family", action="append",
+                   help="family YAML or shipped name (train): tune for the mean plus the worst 20 %% of its plants")
+    t.add_argument("--optimizer", choices=["sobol-nm", "cma", "de"], default="sobol-nm",
+                   help="sobol-nm (default): Sobol design then Nelder-Mead; cma: CMA-ES; de: differential evolution")
+    t.add_argument("--workers", type=int, help="processes for the runs (default: one per core)")
+    t.add_argument("--json", help="write the search (every evaluation's score, the best's per-run metrics) here")
     t.add_argument("--budget", type=int, default=120,
                    help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
