@@ -50,7 +50,11 @@ class BatchGL:
         self._w0 = self._coef[0, :, window].copy()
         self._w0_rate = self._coef[1, :, window].copy()
         self._state = np.zeros((orders.size, self._coef.shape[2]))
-        self._last = np.zeros(orders.size)
+        self.reset()
+
+    def reset(self) -> None:
+        self._state[:] = 0.0
+        self._last = np.zeros(self._state.shape[0])
 
     def step(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """One sample per signal (S,); returns (outputs, rates)."""
@@ -97,6 +101,8 @@ class BatchController:
         self._n_hat, self._estimated, self._gain_dt = z, False, None
         self._i = z
         self._offset = None
+        if self._terms:
+            self._bank.reset()
 
     def update(self, t: float, q, q_d, dq_d, ddq_d) -> tuple[np.ndarray, np.ndarray]:
         """One period: the clamped torques (2, B) and, per column, whether its inputs and its
