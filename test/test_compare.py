@@ -162,7 +162,8 @@ def test_tune_keeps_a_scenario_override_of_a_gain_it_does_not_search(tmp_path):
     for files in ([], [cutoff]):
         r = tune("tdc_pd", [sc], budget=4, seed=3, gain_files=files)
         searched = {k: r["gains"][k] for k in SEARCH["tdc_pd"]}
-        assert r["score"] == objective(run_one(sc, "tdc_pd", files, searched)[1], 0.5)
+        # tune runs the lockstep form, equal to the scalar runs to rounding (test_lockstep.py)
+        assert r["score"] == pytest.approx(objective(run_one(sc, "tdc_pd", files, searched)[1], 0.5), rel=1e-9)
     assert r["gains"]["tde_cutoff_hz"] == [20.0, 20.0]  # the file's, in the gains written
     assert objective(run_one(sc, "tdc_pd", gains={**searched, "tde_cutoff_hz": [5.0, 5.0]})[1], 0.5) != r["score"]
 
@@ -241,13 +242,13 @@ def test_tune_starts_from_the_shipped_gains_and_says_when_nothing_was_better(tmp
     from cfontsm_ros.config import controller_gains
     from cfontsm_ros.tools.cli import main
     seen = []
-    real = tune.run_one
+    real = tune.evaluate
 
-    def spy(sc, kind, gain_files=(), gains=None, label=""):
-        seen.append(gains)
-        return real(sc, kind, gain_files, gains, label)
+    def spy(kind, gain_sets, scenarios, gain_files=(), workers=None):
+        seen.extend(gain_sets)
+        return real(kind, gain_sets, scenarios, gain_files, workers)
     scores = iter([0.5] + [1.0] * 10)  # the start scores best
-    monkeypatch.setattr(tune, "run_one", spy)
+    monkeypatch.setattr(tune, "evaluate", spy)
     monkeypatch.setattr(tune, "objective", lambda m, window: next(scores))
     out = tmp_path / "g.yaml"
     sc = short_scenario(tmp_path / "short.yaml")

@@ -78,7 +78,7 @@ class BatchController:
         self._cls = CONTROLLERS[kind]
         checked = [validate(self._cls.GAINS, g, 2) for g in gain_sets]
         self.kind, self.dt, self.n = kind, float(dt), len(checked)
-        self.g = {k: np.array([c[k] for c in checked]).T for k in checked[0]}  # (2, B)
+        self.g = {k: np.ascontiguousarray(np.array([c[k] for c in checked]).T) for k in checked[0]}  # (2, B)
         self._high = self.g["torque_limit"]
         self._low = -self._high
         self._terms = _TERMS[self._cls]
@@ -90,7 +90,7 @@ class BatchController:
             scales = np.stack([self.g[names[t][0]] for t in self._terms])
             self._bank = BatchGL(orders.ravel(), scales.ravel(), dt)  # the defaults, as Manifold's
         if issubclass(self._cls, TDCPD) or self._terms:
-            self._rate = np.array([TimeDelayEstimator.filter_rate(c["tde_cutoff_hz"]) for c in checked]).T
+            self._rate = np.array([TimeDelayEstimator.filter_rate(c["tde_cutoff_hz"]) for c in checked]).T.copy()
         self.reset()
 
     def reset(self) -> None:

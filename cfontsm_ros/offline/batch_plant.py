@@ -17,7 +17,7 @@ from ..plant import Actuator, CableDrivenArm, Encoder
 
 
 def _column(values) -> np.ndarray:
-    return np.array(values, float).T  # B rows of 2 -> (2, B)
+    return np.ascontiguousarray(np.array(values, float).T)  # B rows of 2 -> (2, B); strided operands cost 2-5x
 
 
 class BatchArm:
@@ -45,7 +45,7 @@ class BatchArm:
         self._td = np.stack([p.disturbance.sample(t) if p.disturbance is not None else zero
                              for p in plants], axis=2)  # (steps, 2, B)
         b = len(plants)
-        self.x = np.array([p.state for p in plants]).T.reshape(4, 2, b)  # q, dq, th, dth
+        self.x = np.ascontiguousarray(np.array([p.state for p in plants]).T).reshape(4, 2, b)  # q, dq, th, dth
         self.k = 0
         self._2p, self._neg_p = 2.0 * self._p, -self._p
         self._joint = [np.empty((2, b)) for _ in range(3)]

@@ -79,7 +79,7 @@ class Family:
     def load(cls, path) -> "Family":
         """Read a family file (a bare name: a shipped one); errors are ValueErrors naming it."""
         path = Path(path)
-        if not path.exists() and path.suffix == "" and (config_dir() / "families" / f"{path}.yaml").exists():
+        if not path.is_file() and path.suffix == "" and (config_dir() / "families" / f"{path}.yaml").exists():
             path = config_dir() / "families" / f"{path}.yaml"
         if not path.is_file():
             raise ValueError(f"{path}: no such family file, nor a shipped family of that name (shipped: "

@@ -25,7 +25,8 @@ def plant_rmse(metrics: list[dict]) -> np.ndarray:
 
 
 def summary(rmse: np.ndarray) -> dict:
-    return {name: float(f(rmse)) for name, f in STATISTICS.items()} | {"diverged": int(np.isinf(rmse).sum())}
+    with np.errstate(invalid="ignore"):  # percentiles between inf and inf
+        return {name: float(f(rmse)) for name, f in STATISTICS.items()} | {"diverged": int(np.isinf(rmse).sum())}
 
 
 def wins(by_kind: dict[str, np.ndarray]) -> dict[str, int]:

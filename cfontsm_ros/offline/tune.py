@@ -127,9 +127,9 @@ class _Search:
                                         for m, sc in zip(ms, self.scenarios)])
                 self.history.append((score, g, ms))
                 scores.append(score)
-            best = min(h[0] for h in self.history)
-            print(f"  {self.label}{self.kind} runs {len(self.history)}/{self.budget}: batch best"
-                  f" {min(scores):.4g} (best {best:.4g})", file=sys.stderr, flush=True)
+                best = min(h[0] for h in self.history)
+                print(f"  {self.label}{self.kind} run {len(self.history)}/{self.budget}: {score:.4g} (best {best:.4g})",
+                      file=sys.stderr, flush=True)
         return scores + [np.inf] * (len(gain_sets) - len(todo))
 
     def best(self) -> int:

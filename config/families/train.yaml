@@ -2,12 +2,12 @@
 # drawn from its seed (1000-1015; the test family's seeds are 2000 on, so the two never share a
 # plant). Ranges: what a user's arm may differ from our model by, moderately (see docs/comparison.md).
 name: train
-description: 16 plants around nominal, moderate ranges, 6 s each, for tuning
+description: 16 plants around nominal, moderate ranges, 4 s each, for tuning
 base: ../scenarios/nominal.yaml
 plants: 16
 seed: 1000
-duration: 6.0                  # s (the test family has 10 s: tuning runs each plant thousands of times)
-metrics_window: [1.5, 6.0]     # s
+duration: 4.0                  # s (the test family has 10 s: tuning runs each plant thousands of times)
+metrics_window: [1.0, 4.0]     # s
 ranges:                        # uniform; *_scale log-uniform; delay_steps a whole number
   payload: [0.0, 0.6]          # kg at the tip of link 2
   inertia_scale: [0.8, 1.25]   # every mass and inertia, J included
