@@ -15,6 +15,12 @@ split in two). Run it under ``nice``: it is hours of CPU.
 ``report`` prints, per optimiser and controller, the best score of each seed and their median
 and spread; which optimiser has the lower median per controller; and the ranking of the
 controllers by median best score with the first three seeds and with all four.
+
+    python bench/tuning_campaign.py ship --optimizer cma [--out results/campaign] [--to config/gains]
+
+``ship`` writes each controller's best search of that optimiser (lowest train objective over the
+seeds) as the parameter file ``cfontsm tune`` writes for it (the same command, seeded, gives
+the same file, from the same start: the gains shipped when it ran, named in the header).
 """
 
 from __future__ import annotations
@@ -111,6 +117,31 @@ def report(args):
         Path(args.json).write_text(json.dumps(rep, indent=2))
 
 
+def ship(args):
+    import subprocess
+
+    from cfontsm_ros.offline.tune import objective
+    from cfontsm_ros.tools.cli import gains_file
+
+    start = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    runs = [json.loads(p.read_text()) for p in Path(args.out).glob(f"{args.optimizer}_*.json")]
+    for kind in CONTROLLERS:
+        mine = [r for r in runs if r["kind"] == kind]
+        if not mine:
+            continue
+        r = min(mine, key=lambda r: r["score"])
+        r["metrics"] = max(r["per_scenario"], key=lambda m: objective(m, 1.0))
+        fam = Family.load(r["family"])
+        path = Path(args.to) / f"{kind}.yaml"
+        command = (f"cfontsm tune --controller {kind} --family {r['family']} --optimizer {args.optimizer}"
+                   f" --budget {r['budget']} --seed {r['seed']} --out config/gains/{kind}.yaml")
+        text = gains_file(r, command, f"family {fam.name} ({fam.plants} plants, mean + worst 20 %)", "plant")
+        head, body = text.split("controller:", 1)
+        path.write_text(f"{head}# Started from the gains shipped at {start}; the best of {len(mine)} seeds.\n"
+                        f"controller:{body}")
+        print(f"{path}: seed {r['seed']}, objective {r['score']:.5g}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
@@ -127,6 +158,11 @@ def main():
     s.add_argument("--out", default="results/campaign")
     s.add_argument("--json")
     s.set_defaults(func=report)
+    h = sub.add_parser("ship")
+    h.add_argument("--optimizer", required=True)
+    h.add_argument("--out", default="results/campaign")
+    h.add_argument("--to", default="config/gains")
+    h.set_defaults(func=ship)
     args = p.parse_args()
     args.func(args)
 

@@ -101,6 +101,23 @@ def _compare(args) -> int:
     return 0
 
 
+def gains_file(r: dict, command: str, where: str, unit: str = "scenario") -> str:
+    """The parameter file ``cfontsm tune`` writes for its result ``r``: a header saying the
+    command, what it was tuned on and how, then every gain."""
+    m, kind = r["metrics"], r["kind"]
+    header = [
+        f"# Gains of the {kind} controller (ROS 2 parameter file; --params-file).",
+        f"# Made by: {command}",
+        f"# Tuned on {where} by {r['optimizer']} with seed {r['seed']} and"
+        f" {r['runs']} evaluations: objective {r['start_score']:.4g} at the start -> {r['score']:.4g};",
+        f"# worst {unit}: RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
+        f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
+    ]
+    gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
+    body = {"controller": {"ros__parameters": {kind: gains}}}
+    return "\n".join(header) + "\n" + yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
+
+
 def _tune(args) -> int:
     from ..offline.tune import tune
 
@@ -113,22 +130,10 @@ def _tune(args) -> int:
     on = families[0].scenarios() if families else scenarios
     r = tune(args.controller, on, args.budget, args.seed, args.gains, optimizer=args.optimizer,
              family=bool(families), workers=args.workers)
-    m = r["metrics"]
     command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
     where = (f"family {families[0].name} ({families[0].plants} plants, mean + worst 20 %)" if families
              else f"{', '.join(s.name for s in scenarios)} (worst of them)")
-    header = [
-        f"# Gains of the {args.controller} controller (ROS 2 parameter file; --params-file).",
-        f"# Made by: {command}",
-        f"# Tuned on {where} by {args.optimizer} with seed {args.seed} and"
-        f" {r['runs']} evaluations: objective {r['start_score']:.4g} at the start -> {r['score']:.4g};",
-        f"# worst {'plant' if families else 'scenario'}: RMSE {[round(x, 7) for x in m['rmse']]} rad, chattering"
-        f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
-    ]
-    gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
-    body = {"controller": {"ros__parameters": {args.controller: gains}}}
-    Path(args.out).write_text("\n".join(header) + "\n"
-                              + yaml.safe_dump(body, sort_keys=False, default_flow_style=None))
+    Path(args.out).write_text(gains_file(r, command, where, "plant" if families else "scenario"))
     if args.json:
         Path(args.json).write_text(json.dumps({k: v for k, v in r.items() if k != "metrics"}, indent=2))
     if r["improved"]:
