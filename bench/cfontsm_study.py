@@ -15,6 +15,8 @@ family) with the shipped gains (or ``--gains`` files over them).
    change (chattering). The terms are recomputed from the run's errors by one-term manifolds of
    the same gains (their sum is the law's ``v``: checked).
 4. Payload: the train family's base with 0 ... 0.9 kg at the tip, nothing else changed.
+5. The TDE low-pass (the usual prefilter on ``N_hat``, 50 Hz in every shipped set, not searched):
+   each TDE controller's family figures with it off and at 20, 50, 100, 200 Hz.
 
 Figures: per-plant RMSE is the mean of the joints (rad, printed in mrad); the family objective
 is the tuner's (mean + mean of the worst 20 % of the per-plant scores).
@@ -152,6 +154,15 @@ def payload(fam: Family, gain_files) -> dict:
     return out
 
 
+def cutoff(scenarios, gain_files) -> dict:
+    hz = (0.0, 20.0, 50.0, 100.0, 200.0)
+    out = {}
+    for kind in TDE:
+        rows = evaluate(kind, [{"tde_cutoff_hz": [f, f]} for f in hz], scenarios, gain_files)
+        out[kind] = {str(f): _figures(ms, scenarios) for f, ms in zip(hz, rows)}
+    return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--family", default="train")
@@ -188,6 +199,11 @@ def main():
     print("\n4. base plant with a payload (RMSE mrad, mean of joints), kg: " + ", ".join(res["payload"]["pid"]))
     for kind, r in res["payload"].items():
         print(f"  {kind:<18} " + "  ".join(f"{v:.3f}" for v in r.values()))
+    res["tde_cutoff"] = cutoff(scs, args.gains)
+    print("\n5. TDE low-pass cutoff, Hz (family objective / median / worst mrad / diverged):")
+    for kind, r in res["tde_cutoff"].items():
+        print(f"  {kind:<18} " + "  ".join(f"{k}: {v['objective']:.4f} / {v['median_mrad']:.3f} / {v['worst_mrad']:.3f}"
+                                           f" / {v['diverged']}" for k, v in r.items()))
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(res, indent=2))
