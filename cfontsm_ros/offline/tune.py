@@ -7,10 +7,10 @@ the start point (the shipped gains, with ``gain_files`` over them, exactly as gi
 
 - ``sobol-nm``: a scrambled Sobol design over the whole box for half the budget, then
   Nelder–Mead from the best point for the rest;
-- ``cma``: CMA-ES (the ``cma`` package) from the start point, step 0.3 of the box, its default
-  population, bounded to the box, until the budget is spent;
-- ``de``: scipy's differential evolution (population ``popsize`` x dimensions, Latin
-  hypercube start, no polishing), as many generations as the budget holds.
+- ``cma``: CMA-ES from the start point, step 0.3 of the box, its default population, bounded
+  to the box, until the budget is spent. It needs the ``cma`` package, which is not a dependency
+  (``pip install cma``): at the budgets tried it lost to ``sobol-nm`` (docs/comparison.md), and
+  is kept so that the comparison can be rerun.
 
 Command and seed fix the result. Per run the score is ``mean RMSE (rad) + 1e-5 mean chattering
 (N m) + 0.1 saturated fraction``, 10 more for a diverged run (:func:`objective`); over several
@@ -32,7 +32,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-from scipy.optimize import differential_evolution, minimize
+from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from ..config import controller_gains
@@ -55,7 +55,7 @@ SEARCH = {
 }
 
 
-OPTIMIZERS = ("sobol-nm", "cma", "de")
+OPTIMIZERS = ("sobol-nm", "cma")
 WORST_FRACTION = 0.2
 
 
@@ -152,7 +152,7 @@ def tune(kind: str, scenarios: list[Scenario], budget: int, seed: int, gain_file
     start = {k: np.broadcast_to(np.asarray(v, float), (2,)).tolist() for k, v in base.items()}
     search.run([start])  # the start, as given
     u0 = space.from_gains(start)
-    {"sobol-nm": _sobol_nm, "cma": _cma, "de": _de}[optimizer](search, space, base, u0, seed)
+    {"sobol-nm": _sobol_nm, "cma": _cma}[optimizer](search, space, base, u0, seed)
     i = search.best()
     score, gains, ms = search.history[i]
     worst = max(range(len(ms)), key=lambda j: objective(ms[j], 1.0))
@@ -175,7 +175,10 @@ def _sobol_nm(search, space, base, u0, seed):
 
 
 def _cma(search, space, base, u0, seed):
-    import cma
+    try:
+        import cma
+    except ImportError:
+        raise RuntimeError("--optimizer cma needs the cma package (pip install cma)") from None
 
     es = cma.CMAEvolutionStrategy(u0, 0.3, {"bounds": [0.0, 1.0], "seed": seed + 1, "verbose": -9})
     while search.left() > 0 and not es.stop():
@@ -185,14 +188,3 @@ def _cma(search, space, base, u0, seed):
             break
         es.tell(us, scores)
 
-
-def _de(search, space, base, u0, seed, popsize: int = 2):
-    n = len(u0)
-    pop = popsize * n
-    generations = (search.left() - pop) // pop
-    if generations < 1:
-        raise ValueError(f"de needs at least {2 * pop + 1} evaluations here (population {pop})")
-    differential_evolution(
-        lambda us: np.array(search.run([space.to_gains(u, base) for u in us.T])),
-        [(0.0, 1.0)] * n, popsize=popsize, maxiter=generations, polish=False, seed=seed, init="latinhypercube",
-        vectorized=True, updating="deferred", tol=0.0)

@@ -218,8 +218,8 @@ def main(argv=None) -> int:
                    help="scenario YAML or shipped name; repeat to tune for the worst of several")
     t.add_argument("--family", action="append",
                    help="family YAML or shipped name (train): tune for the mean plus the worst 20 %% of its plants")
-    t.add_argument("--optimizer", choices=["sobol-nm", "cma", "de"], default="sobol-nm",
-                   help="sobol-nm (default): Sobol design then Nelder-Mead; cma: CMA-ES; de: differential evolution")
+    t.add_argument("--optimizer", choices=["sobol-nm", "cma"], default="sobol-nm",
+                   help="sobol-nm (default): Sobol design then Nelder-Mead; cma: CMA-ES (needs pip install cma)")
     t.add_argument("--workers", type=int, help="processes for the runs (default: one per core)")
     t.add_argument("--json", help="write the search (every evaluation's score, the best's per-run metrics) here")
     t.add_argument("--budget", type=int, default=120,
