@@ -16,11 +16,11 @@ split in two). Run it under ``nice``: it is hours of CPU.
 and spread; which optimiser has the lower median per controller; and the ranking of the
 controllers by median best score with the first three seeds and with all four.
 
-    python bench/tuning_campaign.py ship --optimizer cma [--out results/campaign] [--to config/gains]
+    python bench/tuning_campaign.py ship --optimizer sobol-nm [--seed 1] [--out results/campaign] [--to config/gains]
 
-``ship`` writes each controller's best search of that optimiser (lowest train objective over the
-seeds) as the parameter file ``cfontsm tune`` writes for it (the same command, seeded, gives
-the same file, from the same start: the gains shipped when it ran, named in the header).
+``ship`` writes each controller's search of that optimiser and seed (without ``--seed``: its best
+seed) as the parameter file ``cfontsm tune`` writes for it (the same command gives the same
+file from the same start: the gains shipped when it ran, named in the header).
 """
 
 from __future__ import annotations
@@ -126,7 +126,7 @@ def ship(args):
     start = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     runs = [json.loads(p.read_text()) for p in Path(args.out).glob(f"{args.optimizer}_*.json")]
     for kind in CONTROLLERS:
-        mine = [r for r in runs if r["kind"] == kind]
+        mine = [r for r in runs if r["kind"] == kind and args.seed in (None, r["seed"])]
         if not mine:
             continue
         r = min(mine, key=lambda r: r["score"])
@@ -137,7 +137,8 @@ def ship(args):
                    f" --budget {r['budget']} --seed {r['seed']} --out config/gains/{kind}.yaml")
         text = gains_file(r, command, f"family {fam.name} ({fam.plants} plants, mean + worst 20 %)", "plant")
         head, body = text.split("controller:", 1)
-        path.write_text(f"{head}# Started from the gains shipped at {start}; the best of {len(mine)} seeds.\n"
+        which = f"seed {args.seed}, as for every controller" if args.seed is not None else f"the best of {len(mine)} seeds"
+        path.write_text(f"{head}# Started from the gains shipped at {start}; {which}.\n"
                         f"controller:{body}")
         print(f"{path}: seed {r['seed']}, objective {r['score']:.5g}")
 
@@ -160,6 +161,7 @@ def main():
     s.set_defaults(func=report)
     h = sub.add_parser("ship")
     h.add_argument("--optimizer", required=True)
+    h.add_argument("--seed", type=int)
     h.add_argument("--out", default="results/campaign")
     h.add_argument("--to", default="config/gains")
     h.set_defaults(func=ship)
