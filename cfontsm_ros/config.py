@@ -32,6 +32,19 @@ def config_dir() -> Path:
     raise FileNotFoundError(f"no {PACKAGE} config directory found (looked in {list(_share_dirs())})")
 
 
+def find_config(path, folder: str, what: str) -> Path:
+    """``path`` if it is a file, else, for a bare name, the shipped ``config/<folder>/<name>.yaml``;
+    a ValueError listing the shipped ones if neither (``what``: "scenario", "family")."""
+    path = Path(path)
+    shipped = config_dir() / folder
+    if not path.is_file() and path.suffix == "" and (shipped / f"{path}.yaml").is_file():
+        path = shipped / f"{path}.yaml"
+    if not path.is_file():
+        names = ", ".join(sorted(f.stem for f in shipped.glob("*.yaml")))
+        raise ValueError(f"{path}: no such {what} file, nor a shipped {what} of that name (shipped: {names})")
+    return path
+
+
 def load_parameters(path: Path | str, node: str) -> dict:
     """The ``ros__parameters`` of ``node`` in a parameter file (``/**`` entries merged in)."""
     doc = yaml.safe_load(Path(path).read_text()) or {}

@@ -11,7 +11,7 @@ import yaml
 
 from cfontsm_ros.config import config_dir
 from cfontsm_ros.offline import paired
-from cfontsm_ros.offline.family import RANGES, Family, shipped_families
+from cfontsm_ros.offline.family import RANGES, Family
 from cfontsm_ros.offline.tune import family_objective
 
 
@@ -25,7 +25,7 @@ def _family(tmp_path, name="small", base="nominal", **doc):
 
 
 def test_shipped_train_and_test_families_are_large_and_disjoint_by_seed():
-    assert {"train", "test"} <= set(shipped_families())
+    assert {"train", "test"} <= {f.stem for f in (config_dir() / "families").glob("*.yaml")}
     train, test = Family.load("train"), Family.load("test")
     assert train.plants >= 16 and test.plants >= 16
     assert not set(train.seeds()) & set(test.seeds())

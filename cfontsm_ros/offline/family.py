@@ -44,17 +44,13 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..config import config_dir
+from ..config import find_config
 from .scenario import Scenario
 
 RANGES = ("payload", "inertia_scale", "stiffness_scale", "friction_scale", "damping_scale", "delay_steps",
           "lag_s", "noise_std_deg", "disturbance_scale", "step_torque", "speed_scale")
 _PER_JOINT = {"stiffness_scale", "friction_scale", "damping_scale"}
 _KEYS = {"name", "description", "base", "plants", "seed", "duration", "metrics_window", "ranges"}
-
-
-def shipped_families() -> list[str]:
-    return sorted(f.stem for f in (config_dir() / "families").glob("*.yaml"))
 
 
 def _draw(rng: np.random.Generator, key: str, lo: float, hi: float):
@@ -78,12 +74,7 @@ class Family:
     @classmethod
     def load(cls, path) -> "Family":
         """Read a family file (a bare name: a shipped one); errors are ValueErrors naming it."""
-        path = Path(path)
-        if not path.is_file() and path.suffix == "" and (config_dir() / "families" / f"{path}.yaml").exists():
-            path = config_dir() / "families" / f"{path}.yaml"
-        if not path.is_file():
-            raise ValueError(f"{path}: no such family file, nor a shipped family of that name (shipped: "
-                             f"{', '.join(shipped_families())})")
+        path = find_config(path, "families", "family")
         doc = yaml.safe_load(path.read_text()) or {}
         try:
             return cls._from(doc, path)

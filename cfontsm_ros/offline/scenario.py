@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..config import config_dir, controller_gains, load_parameters
+from ..config import controller_gains, find_config, load_parameters
 from ..control import CONTROLLERS, Controller, make_controller
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 from ..plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
@@ -54,11 +54,6 @@ def _numbers(value, key: str) -> np.ndarray:
         raise ValueError(f"{key} must be a number or a list of numbers, got {value!r}") from None
 
 
-def shipped_scenarios() -> list[str]:
-    """The names of the scenario files shipped in ``config/scenarios``."""
-    return sorted(f.stem for f in (config_dir() / "scenarios").glob("*.yaml"))
-
-
 def _whole(value, key: str) -> int:
     """``value`` as an int (3 or 3.0); else a ValueError naming ``key`` (``sensors.seed``)."""
     if isinstance(value, bool) or not (isinstance(value, int) or isinstance(value, float) and value.is_integer()):
@@ -85,12 +80,7 @@ class Scenario:
     def load(cls, path) -> "Scenario":
         """Read a scenario file; a bare name is looked up in the shipped scenarios. Every error
         is a ValueError naming the file and the scenario (a YAML syntax error: ``yaml.YAMLError``)."""
-        path = Path(path)
-        if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
-            path = config_dir() / "scenarios" / f"{path}.yaml"
-        if not path.is_file():
-            raise ValueError(f"{path}: no such scenario file, nor a shipped scenario of that name (shipped: "
-                             f"{', '.join(shipped_scenarios())})")
+        path = find_config(path, "scenarios", "scenario")
         doc = yaml.safe_load(path.read_text()) or {}
         if not isinstance(doc, dict):
             raise ValueError(f"{path}: a scenario is a mapping of keys, got {type(doc).__name__}")
