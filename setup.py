@@ -29,6 +29,7 @@ setup(
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/config/gains", glob("config/gains/*.yaml")),
+        (f"share/{PACKAGE}/config/gains/family", glob("config/gains/family/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*")),
         (f"share/{PACKAGE}/config/families", glob("config/families/*.yaml")),
     ],

@@ -1,20 +1,19 @@
 # Gains of the cfontsm controller (ROS 2 parameter file; --params-file).
-# Made by: cfontsm tune --controller cfontsm --family train --optimizer sobol-nm --budget 60 --seed 1 --out config/gains/cfontsm.yaml
-# Tuned on family train (16 plants, mean + worst 20 %) by sobol-nm with seed 1 and 60 evaluations: objective 0.005342 at the start -> 0.003495;
-# worst plant: RMSE [0.0028178, 0.0028062] rad, chattering [1.108, 0.508] N m, saturated [0.0, 0.0] s.
-# Started from the gains shipped at 85cc37f; seed 1, as for every controller.
+# Made by: cfontsm tune --controller cfontsm --scenario nominal --scenario slow_loop --budget 150 --seed 1 --out config/gains/cfontsm.yaml
+# Tuned on nominal, slow_loop (worst of them) with seed 1 and 150 evaluations: objective 0.1734 at the start -> 0.0002209;
+# worst scenario: RMSE [9.42e-05, 0.0003314] rad, chattering [1.317, 0.306] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
     cfontsm:
-      mbar: [0.0123597, 0.00500744]
-      a1: [0.136534, 0.136534]
-      lambda1: [0.838484, 0.838484]
-      b1: [0.647308, 0.647308]
-      a2: [3.06871, 3.06871]
-      lambda2: [0.889581, 0.889581]
-      b2: [0.664497, 0.664497]
-      k1: [48.1454, 48.1454]
-      k2: [2.58942, 2.58942]
-      gamma: [0.731037, 0.731037]
+      mbar: [0.0331554, 0.00765751]
+      a1: [0.116488, 0.116488]
+      lambda1: [0.373656, 0.373656]
+      b1: [0.758441, 0.758441]
+      a2: [9.4285, 9.4285]
+      lambda2: [0.841155, 0.841155]
+      b2: [0.662618, 0.662618]
+      k1: [40.9517, 40.9517]
+      k2: [0.168504, 0.168504]
+      gamma: [0.512114, 0.512114]
       tde_cutoff_hz: [50.0, 50.0]
       torque_limit: [20.0, 10.0]
