@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..config import config_dir, controller_gains, load_parameters
+from ..config import controller_gains, find_config, load_parameters
 from ..control import CONTROLLERS, Controller, make_controller
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 from ..plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
@@ -22,7 +22,8 @@ _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "di
          "reference", "sensors", "initial", "controllers"}
 # the keys each section may have (a misspelt one would be ignored, its default used unseen)
 _SECTION_KEYS = {
-    "plant": {"payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit", "actuator"},
+    "plant": {"payload", "stiffness_scale", "friction_scale", "damping_scale", "inertia_scale", "torque_limit",
+              "actuator"},
     "plant.actuator": {"mode", "delay_steps", "lag_s"},
     "disturbance": {"sinusoids", "steps"},
     "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
@@ -53,11 +54,6 @@ def _numbers(value, key: str) -> np.ndarray:
         raise ValueError(f"{key} must be a number or a list of numbers, got {value!r}") from None
 
 
-def shipped_scenarios() -> list[str]:
-    """The names of the scenario files shipped in ``config/scenarios``."""
-    return sorted(f.stem for f in (config_dir() / "scenarios").glob("*.yaml"))
-
-
 def _whole(value, key: str) -> int:
     """``value`` as an int (3 or 3.0); else a ValueError naming ``key`` (``sensors.seed``)."""
     if isinstance(value, bool) or not (isinstance(value, int) or isinstance(value, float) and value.is_integer()):
@@ -84,12 +80,7 @@ class Scenario:
     def load(cls, path) -> "Scenario":
         """Read a scenario file; a bare name is looked up in the shipped scenarios. Every error
         is a ValueError naming the file and the scenario (a YAML syntax error: ``yaml.YAMLError``)."""
-        path = Path(path)
-        if not path.exists() and path.suffix == "" and (config_dir() / "scenarios" / f"{path}.yaml").exists():
-            path = config_dir() / "scenarios" / f"{path}.yaml"
-        if not path.is_file():
-            raise ValueError(f"{path}: no such scenario file, nor a shipped scenario of that name (shipped: "
-                             f"{', '.join(shipped_scenarios())})")
+        path = find_config(path, "scenarios", "scenario")
         doc = yaml.safe_load(path.read_text()) or {}
         if not isinstance(doc, dict):
             raise ValueError(f"{path}: a scenario is a mapping of keys, got {type(doc).__name__}")
@@ -179,8 +170,11 @@ class Scenario:
         sections = {k: [{f: _numbers(v, f"disturbance.{k}[{i}].{f}") for f, v in item.items()}
                         for i, item in enumerate(self.disturbance.get(k) or ())] for k in ("sinusoids", "steps")}
         dist = Disturbance(sections["sinusoids"], sections["steps"])
-        plant = reference_arm(*(_float(p.get(k, d), f"plant.{k}") for k, d in (
-            ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))), dist)
+        plant = reference_arm(
+            _float(p.get("payload", 0.0), "plant.payload"),
+            *(_numbers(p.get(k, 1.0), f"plant.{k}") for k in ("stiffness_scale", "friction_scale")),
+            _float(p.get("inertia_scale", 1.0), "plant.inertia_scale"), dist,
+            damping_scale=_numbers(p.get("damping_scale", 1.0), "plant.damping_scale"))
         plant.reset(self.q0)
         return plant
 
