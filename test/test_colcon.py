@@ -31,5 +31,6 @@ def test_colcon_build_install_layout(tmp_path):
     share = prefix / "share" / "cfontsm_ros"
     assert (share / "package.xml").is_file()
     assert {"controller.yaml", "sim_plant.yaml"} <= {f.name for f in (share / "config").iterdir()}
-    assert (share / "config" / "gains" / "cfontsm.yaml").is_file()
+    for band in ("", "500hz", "250hz", "family"):  # the 1 kHz gains, the rate bands, the family-tuned
+        assert (share / "config" / "gains" / band / "cfontsm.yaml").is_file(), band
     assert {"sim.launch.py", "hardware.launch.py"} <= {f.name for f in (share / "launch").iterdir()}

@@ -160,14 +160,27 @@ def test_compare_family_command_prints_and_writes_every_plant(tmp_path, capsys):
     assert (out / "small_rmse.png").read_bytes()[:4] == b"\x89PNG"
 
 
+def test_tune_family_cma_is_optional(tmp_path, capsys):
+    """cma is not a dependency: without it, --optimizer cma is one error line naming the package."""
+    import importlib.util
+
+    from cfontsm_ros.tools.cli import main
+    if importlib.util.find_spec("cma") is not None:
+        pytest.skip("cma is installed here")
+    fam = _family(tmp_path, plants=2)
+    assert main(["tune", "--controller", "tdc_pd", "--family", str(fam), "--budget", "5", "--optimizer", "cma",
+                 "--out", str(tmp_path / "g.yaml")]) == 2
+    assert "--optimizer cma needs the cma package (pip install cma)" in capsys.readouterr().err
+
+
 def test_tune_family_writes_gains_and_the_search(tmp_path, capsys):
     from cfontsm_ros.tools.cli import main
     fam = _family(tmp_path, plants=2)
     out, js = tmp_path / "g.yaml", tmp_path / "search.json"
     assert main(["tune", "--controller", "tdc_pd", "--family", str(fam), "--budget", "5", "--seed", "2",
-                 "--optimizer", "cma", "--out", str(out), "--json", str(js), "--workers", "1"]) == 0
+                 "--out", str(out), "--json", str(js), "--workers", "1"]) == 0
     text = out.read_text()
-    assert "Tuned on family small (2 plants, mean + worst 20 %) by cma with seed 2 and 5 evaluations" in text
+    assert "Tuned on family small (2 plants, mean + worst 20 %) by sobol-nm with seed 2 and 5 evaluations" in text
     search = json.loads(js.read_text())
     assert len(search["trace"]) == 5 and search["score"] == min(search["trace"]) and len(search["per_scenario"]) == 2
     assert capsys.readouterr().err.count("tdc_pd run ") == 5
