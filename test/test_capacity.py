@@ -29,7 +29,7 @@ def test_a_loop_that_keeps_its_rate_fits_and_its_state_age_sets_the_timeout():
     ({"achieved_hz": 900.0}, "the timer reached 900 of 1000 Hz"),
     ({"period_p99_ms": 2.5}, "period p99 2.50 ms, over 2 periods"),
     ({"compute_p99_us": 600.0}, "the law took 600 µs at p99, over 500 µs"),
-    ({"lost": 100}, "100 of 3000 joint states did not come back"),
+    ({"lost": 200}, "200 of 3000 joint states did not come back"),
 ])
 def test_each_rule_names_what_did_not_fit(kw, why):
     v = judge(probe(**kw))

@@ -7,7 +7,8 @@ and sending a JointState to a second process that sends it back. The rules:
 - **rate**: the timer reaches at least :data:`MIN_RATE_SHARE` of the rate, its period's p99 is
   at most :data:`MAX_PERIOD_P99` periods (at most 1 % of ticks later than that), and the law's
   compute per tick is at most :data:`COMPUTE_SHARE` of the period at p99 (the rest is the
-  messages' and the other nodes');
+  messages' and the other nodes'), and at most :data:`MAX_LOST_SHARE` of the joint states
+  fail to come back (superseded before the second process read them: it ran a period late);
 - **state timeout**: a joint state is at most ``rtt_max / 2 + period_max + period`` old when a
   tick takes it (one way to the controller, the plant's period, the timer's worst lateness);
   the timeout must be longer than that, and twice that (at least five periods, rounded up to
@@ -26,6 +27,7 @@ RATES = (1000.0, 500.0, 250.0)  # Hz: the rate bands that have gains (config.RAT
 MIN_RATE_SHARE = 0.97
 MAX_PERIOD_P99 = 2.0   # periods
 COMPUTE_SHARE = 0.5
+MAX_LOST_SHARE = 0.05  # joint states superseded before the second process read them (depth 1)
 
 
 @dataclass
@@ -71,7 +73,7 @@ def judge(p: Probe) -> Verdict:
     if p.compute_p99_us > budget_us:
         why.append(f"the law took {p.compute_p99_us:.0f} µs at p99, over {budget_us:.0f} µs "
                    f"({COMPUTE_SHARE:.0%} of the period)")
-    if p.sent and p.lost > 0.01 * p.sent:
+    if p.sent and p.lost > MAX_LOST_SHARE * p.sent:
         why.append(f"{p.lost} of {p.sent} joint states did not come back")
     oldest = 0.5 * p.rtt_max_ms * 1e-3 + p.period_max_ms * 1e-3 + p.period_s
     recommended = max(5.0 * p.period_s, 2.0 * oldest)
