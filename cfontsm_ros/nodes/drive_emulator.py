@@ -1,4 +1,5 @@
-"""``drive_emulator``: N drives of either protocol on a python-can bus, backed by the plant.
+"""``drive_emulator``: N drives of either protocol on a python-can bus, backed by the plant
+(the reference arm, or a scenario file's: ``plant_file``, with ``payload`` and scales on top).
 
 It reads the same hardware parameters as ``bridge`` (protocol, bus, node ids, transmission),
 refuses a bus other than python-can ``virtual``, ``remote`` or a ``vcan*`` channel unless
@@ -22,9 +23,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from ..emulation.emulator import Faults, emulator_class
-from ..plant import reference_arm
 from .common import STEADY, STREAM_PUB, declare_loop_parameters, descriptor, publish_diagnostics, run, status
 from .hardware import declare_hardware
+from .plant_parameters import declare_arm
 
 
 class DriveEmulatorNode(Node):
@@ -40,7 +41,7 @@ class DriveEmulatorNode(Node):
             return self.declare_parameter(name, value, descriptor(doc, low, high, read_only=True)).value
 
         q0 = p("initial_q", [-math.pi / 2, 0.0], "rest pose at start, rad")
-        payload = p("payload", 0.0, "kg at the tip of link 2", 0.0, 100.0)
+        plant = declare_arm(self)
         feedback = p("feedback", "motor", "what the drives' encoders see: motor (th) or link (q, dual loop)")
         rated = p("cia402.rated_torque_mnm", [2000] * n, "motor rated torque 0x6076 the drives report, mN m")
         never = lambda t: math.inf if t < 0 else t  # noqa: E731
@@ -71,7 +72,7 @@ class DriveEmulatorNode(Node):
                                  can_timeout=hw.drive_timeout_ms * 1e-3),
                         cia402=dict(rated_torque_mnm=rated, counts_per_rev=hw.counts_per_rev,
                                     velocity_factor=hw.velocity_factor))[hw.protocol]
-        self.emu = emulator_class(hw.protocol)(self.bus, hw.node_ids, hw.transmission, reference_arm(payload=payload),
+        self.emu = emulator_class(hw.protocol)(self.bus, hw.node_ids, hw.transmission, plant,
                                                q0, faults=faults, feedback=feedback, **protocol)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set),

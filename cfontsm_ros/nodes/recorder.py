@@ -23,7 +23,8 @@ from ..records.bag_writer import BagWriter
 from .common import declare_loop_parameters, descriptor, run
 
 TYPES = {  # by name without the leading slash
-    "joint_states": JointState, "motor_torque_cmd": JointState, "controller/reference": JointState,
+    "joint_states": JointState, "motor_states": JointState, "motor_torque_cmd": JointState,
+    "controller/reference": JointState,
     "controller/state": Float64MultiArray, "drive_emulator/plant_state": JointState,
     "diagnostics": DiagnosticArray,
 }

@@ -1,10 +1,12 @@
-"""``sim_plant`` node: the reference cable-driven arm standing in for the robot.
+"""``sim_plant`` node: the cable-driven arm standing in for the robot (our reference arm, or
+the arm of a scenario file, ``plant_file``, with payload and scales on top).
 
 On a steady timer at ``rate_hz`` it applies the newest ``motor_torque_cmd`` (sensor_msgs/
 JointState, ``effort`` in N m, joints matched by name) if it is fresh, finite and complete,
 else zero torque (also while two nodes publish commands); steps the plant model; and
-publishes ``joint_states`` (position from the encoder model, velocity as a drive reports it,
-effort the torque applied). ``~/reset``
+publishes ``joint_states`` (position from the link encoder model, velocity as a drive reports
+it, effort the torque applied) and ``motor_states`` (the same from a motor encoder: the motor
+angle ``th`` at the joint, i.e. over the transmission ratio). ``~/reset``
 (std_srvs/Trigger) puts the arm back at rest at ``initial_q``. Diagnostics on /diagnostics.
 """
 
@@ -20,7 +22,7 @@ from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from ..plant import Actuator, Encoder, reference_arm
+from ..plant import Actuator, Encoder
 from ..runtime.checks import JointMap
 from ..runtime.stats import LoopStats
 from .common import (
@@ -34,6 +36,7 @@ from .common import (
     run,
     status,
 )
+from .plant_parameters import declare_arm
 from .recording import start_recording
 
 
@@ -51,23 +54,21 @@ class SimPlantNode(Node):
         limit = p("torque_limit", [20.0, 10.0], descriptor("actuator limit, N m", **ro)).value
         self.q0 = np.asarray(p("initial_q", [-math.pi / 2, 0.0],
                                descriptor("rest pose at start and reset, rad", **ro)).value)
-        scales = {k: p(k, d, descriptor(doc, 0.0, 100.0, **ro)).value for k, d, doc in (
-            ("payload", 0.0, "kg at the tip of link 2"), ("stiffness_scale", 1.0, "times Ks"),
-            ("friction_scale", 1.0, "times Fc and Fv"), ("inertia_scale", 1.0, "times every inertia"))}
         res = p("encoder_resolution_deg", 0.009, descriptor("encoder step, degrees", 0.0, 10.0, **ro)).value
         noise = p("noise_std_deg", 0.0, descriptor("encoder noise, degrees RMS", 0.0, 10.0, **ro)).value
         seed = p("seed", 0, descriptor("noise seed", **ro)).value
+        motor_res = p("motor_encoder_resolution_deg", 0.009,
+                      descriptor("motor encoder step at the joint (motor side / ratio), degrees", 0.0, 10.0, **ro)).value
         if len(limit) != 2 or not all(x > 0 and math.isfinite(x) for x in limit):
             raise ValueError(f"parameter 'torque_limit' = {list(limit)}: needs 2 positive values, N m")
         if self.q0.shape != (2,) or not np.isfinite(self.q0).all():
             raise ValueError(f"parameter 'initial_q' = {self.q0.tolist()}: needs 2 finite angles, rad")
-        if scales["stiffness_scale"] <= 0 or scales["inertia_scale"] <= 0:
-            raise ValueError("parameters 'stiffness_scale' and 'inertia_scale' must be > 0")
 
         self.dt = 1.0 / self.rate_hz
-        self.plant = reference_arm(**scales)
+        self.plant = declare_arm(self)
         self.actuator = Actuator(limit)
         self.encoder = Encoder(2, math.radians(res), math.radians(noise), seed)
+        self.motor_encoder = Encoder(2, math.radians(motor_res), math.radians(noise), seed + 1)
         self._jmap = JointMap(self.joints, strict=True)  # commands: every name must be a joint
         self._cmd: JointState | None = None
         self._cause = "no command yet"
@@ -79,12 +80,14 @@ class SimPlantNode(Node):
         self.add_post_set_parameters_callback(self._after_set)
         self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
+        self._pub_motor = self.create_publisher(JointState, "motor_states", STREAM_PUB)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self._msg = JointState(name=self.joints)
+        self._motor_msg = JointState(name=self.joints)
         self.create_timer(self.dt, self._tick, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
-        start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
+        start_recording(self, ["joint_states", "motor_states", "motor_torque_cmd", "diagnostics"])
         self.create_timer(0.1, self._count_commanders, clock=STEADY)
         self.get_logger().info(f"reference arm on {self.joints} at {self.rate_hz:g} Hz")
 
@@ -94,6 +97,7 @@ class SimPlantNode(Node):
     def _reset(self) -> None:
         self.plant.reset(self.q0)
         self.encoder.reset()
+        self.motor_encoder.reset()
         self.actuator.reset()
         self._applied = np.zeros(2)
         self._t0, self._steps, self._dropped = time.perf_counter(), 0, 0
@@ -152,14 +156,18 @@ class SimPlantNode(Node):
             self._applied = self.actuator.apply(tau, self.dt)
             self.plant.step(self._applied, self.dt)
         self._steps += due
-        q = self.encoder.measure(self.plant.q, due * self.dt)
-        m = self._msg
+        x = self.plant.state
+        q = self.encoder.measure(np.array(x[0:2]), due * self.dt)
+        th = self.motor_encoder.measure(np.array(x[4:6]), due * self.dt)
+        m, mm = self._msg, self._motor_msg
         # stamped with the time the sample stands for (plant time on the ROS clock), as a
         # drive stamps its sample, not when the callback happened to run
-        m.header.stamp = Time(nanoseconds=self._ros_t0 + int(self._steps * self.dt * 1e9)).to_msg()
+        m.header.stamp = mm.header.stamp = Time(nanoseconds=self._ros_t0 + int(self._steps * self.dt * 1e9)).to_msg()
         m.position, m.velocity, m.effort = q.tolist(), self.encoder.velocity().tolist(), self._applied.tolist()
+        mm.position, mm.velocity, mm.effort = th.tolist(), self.motor_encoder.velocity().tolist(), m.effort
         ready = time.perf_counter()
         self._pub.publish(m)
+        self._pub_motor.publish(mm)
         self._stats.tick(start, ready, time.perf_counter())
 
     def _diagnostics(self) -> None:

@@ -16,14 +16,16 @@ import yaml
 from ..config import config_dir, controller_gains, load_parameters
 from ..control import CONTROLLERS, Controller, make_controller
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
-from ..plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
+from ..plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm, changed
+from . import arm_model
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
 # the keys each section may have (a misspelt one would be ignored, its default used unseen)
 _SECTION_KEYS = {
-    "plant": {"payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit", "actuator"},
+    "plant": {"model", "payload", "stiffness_scale", "friction_scale", "inertia_scale", "torque_limit", "actuator"},
     "plant.actuator": {"mode", "delay_steps", "lag_s"},
+    "plant.model": arm_model.KEYS,
     "disturbance": {"sinusoids", "steps"},
     "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
     "initial": {"q"},
@@ -51,6 +53,23 @@ def _numbers(value, key: str) -> np.ndarray:
         return np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{key} must be a number or a list of numbers, got {value!r}") from None
+
+
+def plant_arm(plant: dict) -> tuple:
+    """``(arm, cable)`` of a scenario's ``plant:`` section: its ``model:`` (absolute parameters,
+    :mod:`.arm_model`), else our reference arm, with ``payload`` and the ``*_scale`` keys applied
+    on top of either (a payload on a model needs its ``link_lengths``)."""
+    if plant.get("model") is not None:
+        m = arm_model.ArmModel.from_mapping(plant["model"])
+        arm, cable = m.arm, m.cable
+    else:
+        arm, cable = TwoLinkArm(), CableParameters()
+    values = {k: _float(plant.get(k, d), f"plant.{k}") for k, d in (
+        ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))}
+    try:
+        return changed(arm, cable, **values)
+    except ValueError as exc:  # a payload on a model without link lengths
+        raise ValueError(f"plant.payload = {values['payload']:g} kg: {exc} (plant.model.link_lengths)") from None
 
 
 def shipped_scenarios() -> list[str]:
@@ -96,8 +115,8 @@ class Scenario:
         name = path.stem if doc.get("name") is None else doc["name"]
         where = _where(path, name)
         plant = doc.get("plant") or {}
-        sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS if k != "plant.actuator"},
-                    "plant.actuator": plant.get("actuator") if isinstance(plant, dict) else None}
+        sections = {"": doc, **{k: doc.get(k) if "." not in k else
+                                (plant.get(k.split(".")[1]) if isinstance(plant, dict) else None) for k in _SECTION_KEYS}}
         for section, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
             if not isinstance(sections[section] or {}, dict):
                 raise ValueError(f"{where}: '{section}' must be a mapping of keys, got {sections[section]!r}")
@@ -172,9 +191,7 @@ class Scenario:
         p = self.plant
         sections = {k: [{f: _numbers(v, f"disturbance.{k}[{i}].{f}") for f, v in item.items()}
                         for i, item in enumerate(self.disturbance.get(k) or ())] for k in ("sinusoids", "steps")}
-        dist = Disturbance(sections["sinusoids"], sections["steps"])
-        plant = reference_arm(*(_float(p.get(k, d), f"plant.{k}") for k, d in (
-            ("payload", 0.0), ("stiffness_scale", 1.0), ("friction_scale", 1.0), ("inertia_scale", 1.0))), dist)
+        plant = CableDrivenArm(*plant_arm(p), Disturbance(sections["sinusoids"], sections["steps"]))
         plant.reset(self.q0)
         return plant
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .arm import TwoLinkArm
+from .arm import BaseArm, TwoLinkArm
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class CableParameters:
 class CableDrivenArm:
     """The plant: ``step(tau_m, dt)`` advances it; ``q, dq, th, dth`` read the state."""
 
-    def __init__(self, arm: TwoLinkArm | None = None, cable: CableParameters | None = None,
+    def __init__(self, arm: TwoLinkArm | BaseArm | None = None, cable: CableParameters | None = None,
                  disturbance=None, substeps: int = 2):
         self.arm = arm or TwoLinkArm()
         self.cable = cable or CableParameters()
@@ -155,15 +155,20 @@ class CableDrivenArm:
         self.t += dt
 
 
+def changed(arm, cable: CableParameters, payload: float = 0.0, stiffness_scale: float = 1.0,
+            friction_scale: float = 1.0, inertia_scale: float = 1.0) -> tuple:
+    """``(arm, cable)`` changed: a payload (kg) at the tip of link 2, and scale factors on the
+    cable stiffness Ks, on friction (Fc, Fv) and on every inertia (link masses and inertias, J)."""
+    arm = arm.scaled(inertia_scale).with_payload(payload)
+    cable = replace(cable, Ks=tuple(stiffness_scale * x for x in cable.Ks),
+                    Fc=tuple(friction_scale * x for x in cable.Fc),
+                    Fv=tuple(friction_scale * x for x in cable.Fv),
+                    J=tuple(inertia_scale * x for x in cable.J))
+    return arm, cable
+
+
 def reference_arm(payload: float = 0.0, stiffness_scale: float = 1.0, friction_scale: float = 1.0,
                   inertia_scale: float = 1.0, disturbance=None, substeps: int = 2) -> CableDrivenArm:
-    """The reference arm, optionally changed: a payload (kg) at the tip of link 2, and scale
-    factors on the cable stiffness Ks, on friction (Fc, Fv) and on every inertia (link masses
-    and inertias, J)."""
-    arm = TwoLinkArm().scaled(inertia_scale).with_payload(payload)
-    c = CableParameters()
-    cable = replace(c, Ks=tuple(stiffness_scale * x for x in c.Ks),
-                    Fc=tuple(friction_scale * x for x in c.Fc),
-                    Fv=tuple(friction_scale * x for x in c.Fv),
-                    J=tuple(inertia_scale * x for x in c.J))
+    """The reference arm, optionally :func:`changed`."""
+    arm, cable = changed(TwoLinkArm(), CableParameters(), payload, stiffness_scale, friction_scale, inertia_scale)
     return CableDrivenArm(arm, cable, disturbance, substeps)
