@@ -62,6 +62,13 @@ class Sinusoids(Trajectory):
         return q, dq, ddq
 
 
+def sampled_peaks(trajectory, duration: float = 120.0, dt: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
+    """The largest ``|dq_d|`` and ``|ddq_d|`` per joint (rad/s, rad/s^2) of ``trajectory`` over
+    its first ``duration`` s, sampled every ``dt`` s (a few seconds of sampling, at start-up)."""
+    _, dq, ddq = trajectory.sample(np.arange(0.0, duration, dt))
+    return np.abs(dq).max(axis=0), np.abs(ddq).max(axis=0)
+
+
 def Sinusoid(amplitude, frequency_hz, phase=0.0, offset=0.0):
     """One sinusoid per joint."""
     a = np.asarray(amplitude, float)

@@ -4,8 +4,9 @@ Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``motor_torque_c
 (sensor_msgs/JointState: ``name`` and ``effort`` in N m, joint side), ``~/reference``
 (JointState: position q_d, velocity dq_d, effort ddq_d), ``~/state`` (Float64MultiArray, rows
 e (rad), s (rad/s), N_hat (N m), labelled in its layout) and ``/diagnostics``. Services:
-``~/enable`` (std_srvs/SetBool). Topic ``~/joint_trajectory`` (trajectory_msgs/JointTrajectory)
-replaces the built-in reference while running. Parameters: see the README.
+``~/enable`` (std_srvs/SetBool). The reference is a built-in sinusoid (``reference.*``) or a
+scenario file's ``reference:`` (``reference.file``); topic ``~/joint_trajectory``
+(trajectory_msgs/JointTrajectory) replaces it while running. Parameters: see the README.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from ..config import controller_gains
 from ..control import CONTROLLERS
+from ..offline.scenario import Scenario
 from ..runtime.checks import Mode
 from ..runtime.controller_loop import SIGNALS, TDE_TORQUE, ControllerLoop, JointSample
 from ..runtime.stats import LoopStats
@@ -72,6 +74,9 @@ class ControllerNode(Node):
         p("reference.phase", [0.0] * self.n, descriptor("built-in reference phase, rad"))
         p("reference.offset", [-1.0, 0.3][: self.n], descriptor("built-in reference centre, rad"))
         p("reference.ramp_s", 2.0, descriptor("blend from the measured pose onto the reference, s", 0.0, 60.0))
+        path = p("reference.file", "", descriptor(
+            "scenario file whose reference: replaces the built-in sinusoid (e.g. an identification "
+            "experiment's excitation); empty: the sinusoid", read_only=True)).value
         p("trajectory.max_velocity", 3.0, descriptor(
             "largest |dq_d| a ~/joint_trajectory may ask of any joint, else it is rejected, rad/s", 0.01, 100.0))
         p("trajectory.max_acceleration", 30.0, descriptor(
@@ -86,7 +91,14 @@ class ControllerNode(Node):
                 p(f"{kind}.{spec.name}", value,
                   descriptor(f"{spec.doc} [{spec.unit}] per joint".replace(" []", ""),
                              constraints=spec.allowed()))
-        self.loop = ControllerLoop(self.joints, self.rate_hz, self._values(), self._log)  # a bad file stops here
+        reference = None
+        if path:
+            try:
+                reference = Scenario.load(path).make_reference()
+            except ValueError as exc:
+                raise ValueError(f"parameter 'reference.file': {exc}") from None
+        # a bad parameter file or reference stops here
+        self.loop = ControllerLoop(self.joints, self.rate_hz, self._values(), self._log, reference)
         self._sim_time = self.get_parameter("use_sim_time").value  # rclpy's TimeSource follows it too
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)

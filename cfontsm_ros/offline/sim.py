@@ -28,6 +28,8 @@ class Run:
     saturated: np.ndarray  # bool, (K, n), controller output at its torque limit
     diverged: bool
     reason: str = ""
+    th: np.ndarray | None = None     # rad, (K, n), true motor angles at t (``log_motor``)
+    tau_m: np.ndarray | None = None  # N m, (K, n), torque applied over [t, t + dt) (``log_motor``)
 
     def error(self) -> np.ndarray:
         return self.q_d - self.q
@@ -35,11 +37,13 @@ class Run:
 
 def simulate(controller: Controller, plant, reference, duration: float, dt: float, *,
              encoder=None, actuator=None, divergence_limit: float = 10.0,
-             label: str = "") -> Run:
+             label: str = "", log_motor: bool = False) -> Run:
     """Run ``duration`` s from the plant's current state; the controller is reset first.
 
     ``plant`` has ``q`` and ``step(tau, dt)``; ``encoder`` (``measure(q, dt)``) and
     ``actuator`` (``apply(tau, dt)``) are optional. A ``label`` prints progress on stderr.
+    ``log_motor`` also logs the plant's motor angles ``th`` and the torque applied (what an
+    identification experiment records).
     """
     k_max = int(round(duration / dt))
     n = controller.n
@@ -47,6 +51,7 @@ def simulate(controller: Controller, plant, reference, duration: float, dt: floa
     qd_all, dqd_all, ddqd_all = reference.sample(t)
     q_log, tau_log, s_log = np.zeros((k_max, n)), np.zeros((k_max, n)), np.zeros((k_max, n))
     sat_log = np.zeros((k_max, n), dtype=bool)
+    th_log, applied_log = (np.zeros((k_max, n)), np.zeros((k_max, n))) if log_motor else (None, None)
     has_s = "s" in controller.signals
     controller.reset()
     reason, k, report = "", 0, time.monotonic() + 5.0
@@ -65,8 +70,11 @@ def simulate(controller: Controller, plant, reference, duration: float, dt: floa
         q_log[k], tau_log[k], sat_log[k] = q, tau, controller.saturated
         if has_s:
             s_log[k] = controller.signals["s"]
+        u = actuator.apply(tau, dt) if actuator is not None else tau
+        if log_motor:
+            th_log[k], applied_log[k] = plant.th, u
         try:
-            plant.step(actuator.apply(tau, dt) if actuator is not None else tau, dt)
+            plant.step(u, dt)
         except (ArithmeticError, ValueError) as exc:  # math on an overflowed state
             reason = f"plant state non-finite at t = {t[k]:.3f} s ({exc})"
             k += 1
@@ -76,7 +84,8 @@ def simulate(controller: Controller, plant, reference, duration: float, dt: floa
             report = time.monotonic() + 5.0
     else:
         k = k_max
-    return Run(t[:k], q_log[:k], qd_all[:k], tau_log[:k], s_log[:k], sat_log[:k], bool(reason), reason)
+    return Run(t[:k], q_log[:k], qd_all[:k], tau_log[:k], s_log[:k], sat_log[:k], bool(reason), reason,
+               *((th_log[:k], applied_log[:k]) if log_motor else ()))
 
 
 def rmse(err: np.ndarray) -> np.ndarray:

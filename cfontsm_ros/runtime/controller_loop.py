@@ -25,7 +25,7 @@ import numpy as np
 
 from ..control import CONTROLLERS, ControlError, ParameterError, make_controller
 from ..control.gains import validate
-from ..control.trajectory import BlendIn, Sinusoids, Spline
+from ..control.trajectory import BlendIn, Sinusoids, Spline, sampled_peaks
 from .checks import JointMap, Mode, check_limit, check_state
 
 SIGNALS = ("e", "s", "N_hat")  # the rows of the controller's ~/state
@@ -76,14 +76,19 @@ def gains_of(kind: str, values: dict) -> dict:
 class ControllerLoop:
     """One controller's loop over ``joints`` at ``rate_hz``, from the parameter mapping ``values``
     (every parameter, checked here: a bad set raises ValueError naming the parameter).
-    ``log(level, text)`` receives what an operator should see (level: info, warning, error)."""
+    ``log(level, text)`` receives what an operator should see (level: info, warning, error).
+    ``reference``: a trajectory (the ``reference.file`` parameter's) that replaces the built-in
+    sinusoid; its peaks are checked against the trajectory limits as the sinusoid's are."""
 
-    def __init__(self, joints, rate_hz: float, values: dict, log: Callable[[str, str], None] = lambda lvl, msg: None):
+    def __init__(self, joints, rate_hz: float, values: dict, log: Callable[[str, str], None] = lambda lvl, msg: None,
+                 reference=None):
         self.joints = list(joints)
         self.n = len(self.joints)
         self.rate_hz = float(rate_hz)
         self.period = 1.0 / self.rate_hz
         self.log = log
+        self._file_reference = reference
+        self._file_peaks = sampled_peaks(reference) if reference is not None else None
         self.check(values)
         self.kind = values["controller_type"]
         self.ctrl = self._make(self.kind, values)
@@ -130,9 +135,15 @@ class ControllerLoop:
             raise ValueError(f"parameter 'tde_torque' = {values['tde_torque']!r}: one of {list(TDE_TORQUE)}")
 
     def _check_reference(self, values: dict) -> None:
-        """The built-in sinusoid within the trajectory limits: ``A w`` and ``A w^2`` are the
-        peaks of ``A sin(w t + phase)``'s velocity and acceleration (the blend-in onto it at
-        enable is not checked)."""
+        """The reference within the trajectory limits: the file's by its sampled peaks, the
+        built-in sinusoid by ``A w`` and ``A w^2``, the peaks of ``A sin(w t + phase)``'s
+        velocity and acceleration (the blend-in onto it at enable is not checked)."""
+        if self._file_peaks is not None:
+            try:
+                self._check_peaks(*self._file_peaks, values)
+            except ValueError as exc:
+                raise ValueError(f"parameter 'reference.file': the reference {exc}") from None
+            return
         w = 2.0 * np.pi * np.abs(np.asarray(values["reference.frequency_hz"], float))
         a = np.abs(np.asarray(values["reference.amplitude"], float))
         try:
@@ -230,8 +241,9 @@ class ControllerLoop:
         except ValueError as exc:
             return False, f"not enabled: {exc}"
         v = self._values
-        ref = Sinusoids([dict(amplitude=v["reference.amplitude"], frequency_hz=v["reference.frequency_hz"],
-                              phase=v["reference.phase"])], v["reference.offset"], self.n)
+        ref = self._file_reference or Sinusoids(
+            [dict(amplitude=v["reference.amplitude"], frequency_hz=v["reference.frequency_hz"],
+                  phase=v["reference.phase"])], v["reference.offset"], self.n)
         self.t_enable = steady
         self.reference = BlendIn(ref, q, 0.0, v["reference.ramp_s"])
         self.ctrl.reset()

@@ -4,6 +4,8 @@
     cfontsm plot BAG [--out DIR]
     cfontsm compare --scenario nominal [--scenario FILE ...] [--controllers a,b] --out DIR [--json F]
     cfontsm tune --controller NAME --scenario FILE --budget N --seed S --out FILE
+    cfontsm identify --excite sim|mit|cia402|arm --record BAG [--duration 60] [bounds]
+    cfontsm identify BAG --out my_arm.yaml
 """
 
 from __future__ import annotations
@@ -137,6 +139,47 @@ def _demo(args) -> int:
     return 0 if s["ok"] else 1
 
 
+def _pair(text: str, option: str) -> tuple:
+    """``a,b`` (one number per joint) as a tuple of floats; ValueError naming the option."""
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 2:
+        raise ValueError(f"{option} {text!r}: two numbers, one per joint, as a,b")
+    return values
+
+
+def _identify(args) -> int:
+    from . import identify
+    from .observer import stop_on_signals
+
+    torque = _pair(args.torque_limit, "--torque-limit")
+    if args.excite:
+        if args.bag:
+            raise ValueError(f"--excite records a new bag (--record); {args.bag} is one to fit: one or the other")
+        if not args.record:
+            raise ValueError("--excite needs --record DIR, the bag to write")
+        _writable("--record", args.record, directory=True)
+        from ..offline.excitation import Bounds
+        bounds = Bounds(_pair(args.lower, "--lower"), _pair(args.upper, "--upper"),
+                        _pair(args.max_velocity, "--max-velocity"), _pair(args.max_acceleration, "--max-acceleration"))
+        if args.domain_id is not None:
+            os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
+        with stop_on_signals():
+            s = identify.excite(args.excite, args.record, bounds, torque, args.duration, args.period, args.harmonics,
+                                args.seed, args.params, args.plant_param, args.feedback, args.state_timeout)
+        if s["ok"]:
+            print(f"recorded {s['bag']}; next: cfontsm identify {shlex.quote(s['bag'])} --out my_arm.yaml")
+        return 0 if s["ok"] else 1
+    if not args.bag or not args.out:
+        raise ValueError("give a bag to fit and --out FILE (the scenario to write), or --excite to record one")
+    _writable("--out", args.out)
+    identify.fit(args.bag, args.out, args.plot, args.assume, args.cutoff_hz, torque, args.name,
+                 "cfontsm " + " ".join(shlex.quote(a) for a in args.argv))
+    return 0
+
+
 def _plot(args) -> int:
     from ..records.bag_reader import plot_bag
 
@@ -197,6 +240,38 @@ def main(argv=None) -> int:
                         " searched gains")
     t.add_argument("--out", required=True, help="gains YAML to write")
     t.set_defaults(func=_tune)
+    i = sub.add_parser("identify", help="identification: the excitation experiment (--excite), or the fit of a"
+                                        " recorded one (BAG)")
+    i.add_argument("bag", nargs="?", help="bag of an experiment (cfontsm identify --excite) to fit the model from")
+    i.add_argument("--out", help="with BAG: the scenario file to write, plant.model the identified arm")
+    i.add_argument("--plot", help="with BAG: the torque plot (default: beside --out, <name>_torques.png)")
+    i.add_argument("--assume", help="with BAG: a scenario file whose plant.model gives what the run cannot tell"
+                                    " (without motor angles J1, Dm, Ks, Ds; default: our reference arm's)")
+    i.add_argument("--cutoff-hz", type=float, default=5.0, help="the fit's zero-phase low-pass, Hz (default 5)")
+    i.add_argument("--name", help="with BAG: the scenario's name (default: --out's stem)")
+    i.add_argument("--excite", choices=["sim", "mit", "cia402", "arm"],
+                   help="run the experiment: on sim_plant, on emulated_arm (mit, cia402), or on the arm through"
+                        " the bridge already running (arm)")
+    i.add_argument("--record", help="with --excite: the new bag directory to record into")
+    i.add_argument("--duration", type=float, default=60.0, help="s of excitation (default 60)")
+    i.add_argument("--period", type=float, default=10.0, help="s, the excitation's period (default 10)")
+    i.add_argument("--harmonics", type=int, default=10, help="harmonics of 1 / period (default 10)")
+    i.add_argument("--seed", type=int, default=0, help="the design's random seed")
+    i.add_argument("--lower", default="-2.4,-1.2", help="rad per joint, the excitation's box (default -2.4,-1.2)")
+    i.add_argument("--upper", default="-0.7,1.2", help="rad per joint (default -0.7,1.2)")
+    i.add_argument("--max-velocity", default="2.5,3.0", help="rad/s per joint (default 2.5,3.0)")
+    i.add_argument("--max-acceleration", default="15,20", help="rad/s^2 per joint (default 15,20)")
+    i.add_argument("--torque-limit", default="20,10", help="N m per joint: the controller's clamp (default 20,10)")
+    i.add_argument("--params", action="append", default=[], help="with --excite: extra controller parameter file")
+    i.add_argument("--plant-param", action="append", default=[], metavar="NAME:=VALUE",
+                   help="with --excite sim|mit|cia402: a parameter of sim_plant or emulated_arm (repeatable),"
+                        " e.g. plant_file:=truth.yaml")
+    i.add_argument("--feedback", choices=["link", "motor"], default="link",
+                   help="with --excite mit|cia402: what the emulated drives' encoders see")
+    i.add_argument("--state-timeout", type=float, default=0.05, help="s, as cfontsm demo's (default 0.05)")
+    i.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",
+                   help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
+    i.set_defaults(func=_identify)
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     args.argv = argv

@@ -11,16 +11,9 @@ from pathlib import Path
 from ..config import config_dir
 from ..records.analysis import analyse, plot_analysis
 from .observer import PLANT_STATUS, Observer, enable_nodes
-from .processes import drive_timeout_ms, ros_env, start_node, stop_node
+from .processes import check_alive, drive_timeout_ms, ros_env, start_node, stop_node
 
 PLOTS = ("tracking.png", "errors.png", "torques.png")
-
-
-def _check_alive(names, procs) -> None:
-    dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
-            for n, p in zip(names, procs) if p.poll() is not None]
-    if dead:
-        raise RuntimeError("; ".join(dead))
 
 
 def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller_params=(),
@@ -61,10 +54,10 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     try:
         rec = Observer()
         if not rec.spin_for(30.0, until=lambda: len(rec.raw["joint_states"]) > 50):
-            _check_alive(names, procs)
+            check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
         enable_nodes(rec, ["bridge", "controller"] if emulate else ["controller"],
-                     check=lambda: _check_alive(names, procs), heard_by=PLANT_STATUS["can" if emulate else "sim"])
+                     check=lambda: check_alive(names, procs), heard_by=PLANT_STATUS["can" if emulate else "sim"])
         rec.decode()
         for v in rec.data.values():
             v.clear()

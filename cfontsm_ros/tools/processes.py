@@ -35,6 +35,14 @@ def start_node(module: str, params=(), extra=()) -> subprocess.Popen:
     return subprocess.Popen(cmd, env=ros_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
+def check_alive(names, procs) -> None:
+    """RuntimeError naming each of ``procs`` (named ``names``) that has exited, with its output's end."""
+    dead = [f"{n} exited with {p.returncode}: {p.stdout.read().strip()[-500:] if p.stdout else ''}"
+            for n, p in zip(names, procs) if p.poll() is not None]
+    if dead:
+        raise RuntimeError("; ".join(dead))
+
+
 def split_cpus(pin: bool) -> tuple[list, list]:
     """``(loop, rest)``: the CPUs for the controller and for everything else, as
     ``cpu_affinity`` values. Pinned, the loop gets the last CPU and this process moves to the

@@ -1,0 +1,114 @@
+"""Identification: the regressor against the plant's dynamics, the excitation's design, and the
+fit recovering a perturbed arm it was not told about, from an offline experiment."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import yaml
+
+from cfontsm_ros.offline.arm_model import ArmModel
+from cfontsm_ros.offline.excitation import Bounds, design, scenario
+from cfontsm_ros.offline.identify import LUMPED, RIGID, Record, identify, regressor
+from cfontsm_ros.offline.scenario import Scenario
+from cfontsm_ros.offline.sim import simulate
+from cfontsm_ros.plant import CableParameters, TwoLinkArm
+
+BOUNDS = Bounds(lower=(-2.4, -1.2), upper=(-0.7, 1.2), velocity=(2.5, 3.0), acceleration=(15.0, 20.0))
+SOFT_TDC = {"mbar": [0.03, 0.008], "kp": [400.0, 400.0], "kd": [40.0, 40.0]}  # config/identification.yaml's
+RES = np.deg2rad(0.009)
+
+
+def perturbed() -> ArmModel:
+    """Our arm with masses, inertias and friction changed by up to 30 % and the cables half as stiff."""
+    arm = TwoLinkArm(m1=1.3, m2=0.45, I1=1.3 * 0.0075, I2=0.7 * 0.003125)
+    cable = replace(CableParameters(), J=(0.024, 0.012), Dm=(0.24, 0.12), Ks=(400.0, 250.0), Fc=(0.39, 0.14),
+                    Fv=(0.07, 0.104))
+    return ArmModel(arm.base_arm(), cable)
+
+
+def test_regressor_is_the_plants_dynamics():
+    """Y(q, dq, ddq) theta = M(q) ddq + C(q, dq) dq + G(q) + Fc tanh(dq / v_eps) + Fv dq, and with
+    the motors' inertia lumped, + J ddq."""
+    m = perturbed()
+    rng = np.random.default_rng(1)
+    q, dq, ddq = rng.uniform(-3, 3, (20, 2)), rng.uniform(-2, 2, (20, 2)), rng.uniform(-20, 20, (20, 2))
+    c = m.cable
+    expected = np.array([m.arm.mass_matrix(a) @ b + m.arm.coriolis(a, v) @ v + m.arm.gravity(a)
+                         + np.multiply(c.Fc, np.tanh(v / c.v_eps)) + np.multiply(c.Fv, v)
+                         for a, v, b in zip(q, dq, ddq)])
+    theta = [*m.arm.base(), *c.Fc, *c.Fv]
+    np.testing.assert_allclose((regressor(q, dq, ddq) @ theta).reshape(2, -1).T, expected, rtol=1e-12, atol=1e-12)
+    lumped = [theta[0] + c.J[0], *theta[1:3], c.J[1], *theta[3:7], c.Fv[0], c.Fv[1]]
+    np.testing.assert_allclose((regressor(q, dq, ddq, lumped=True) @ lumped).reshape(2, -1).T,
+                               expected + ddq * c.J, rtol=1e-12, atol=1e-12)
+
+
+def test_excitation_stays_in_its_bounds_and_repeats():
+    exc = design(BOUNDS, period=10.0, harmonics=8, candidates=20, seed=3)
+    t = np.arange(0.0, 20.0, 1e-3)
+    q, dq, ddq = exc.trajectory().sample(t)
+    for j in range(2):
+        assert BOUNDS.lower[j] < q[:, j].min() and q[:, j].max() < BOUNDS.upper[j]
+        assert np.abs(dq[:, j]).max() <= 0.8 * BOUNDS.velocity[j] + 1e-9
+        assert np.abs(ddq[:, j]).max() <= 0.8 * BOUNDS.acceleration[j] + 1e-9
+    np.testing.assert_allclose(q[:10000], q[10000:], atol=1e-9)  # periodic: whole periods repeat
+    assert exc.condition < 30
+    again = design(BOUNDS, period=10.0, harmonics=8, candidates=20, seed=3)
+    assert again.components == exc.components
+    assert exc.condition <= design(BOUNDS, period=10.0, harmonics=8, candidates=1, seed=3).condition
+
+
+def _experiment(tmp_path, truth: ArmModel, duration=20.0, period=5.0):
+    """The experiment, offline: the excitation followed by the soft TDC on ``truth``, encoders of
+    0.009 degrees on the links and the motors, the torque applied one period late."""
+    exc = design(BOUNDS, period=period, harmonics=8, candidates=30)
+    sc = scenario(exc, duration)
+    sc["plant"]["model"] = truth.to_mapping(12)
+    path = tmp_path / "experiment.yaml"
+    path.write_text(yaml.safe_dump(sc))
+    sc = Scenario.load(path)
+    run = simulate(sc.controller("tdc_pd", gains=SOFT_TDC), sc.make_plant(), sc.make_reference(), sc.duration, sc.dt,
+                   encoder=sc.make_encoder(), actuator=sc.make_actuator(), log_motor=True)
+    assert not run.diverged
+    return run
+
+
+def _errors(found: dict, true: dict, keys) -> dict:
+    return {k: np.abs(np.subtract(found[k], true[k]) / np.asarray(true[k])).max() for k in keys}
+
+
+@pytest.mark.slow
+def test_identification_recovers_a_perturbed_arm(tmp_path):
+    """With motor angles: base parameters within 10 %, friction within 20 % (the issue's bounds);
+    the drive and cable within 10 %, Ks halved included. Link angles only: the lumped
+    combinations within the same bounds."""
+    truth = perturbed()
+    run = _experiment(tmp_path, truth)
+    q, th = np.round(run.q / RES) * RES, np.round(run.th / RES) * RES
+    r = identify(Record(run.t, q, run.tau_m, th))
+    assert r.link.names == RIGID and r.assumed == {}
+    found, true = r.model.to_mapping(), truth.to_mapping()
+    assert max(_errors(found, true, ("p1", "p2", "p3", "p4", "p5")).values()) < 0.10
+    assert max(_errors(found, true, ("Fc", "Fv")).values()) < 0.20
+    assert max(_errors(found, true, ("J", "Dm", "Ks")).values()) < 0.10
+    assert max(r.validation_share) < 0.05
+    assert np.all(r.link.errors > 0)
+
+    lumped = identify(Record(run.t, q, run.tau_m))  # no motor angles: J1, Dm, Ks, Ds are assumed
+    assert lumped.link.names == LUMPED and set(lumped.assumed) == {"J1", "Dm", "Ks", "Ds"}
+    c = truth.cable
+    expected = dict(zip(LUMPED, [true["p1"] + c.J[0], true["p2"], true["p3"], c.J[1], true["p4"], true["p5"],
+                                 *c.Fc, c.Fv[0] + c.Dm[0], c.Fv[1] + c.Dm[1]]))
+    for name, value in expected.items():
+        assert lumped.link[name] == pytest.approx(value, rel=0.2 if name.startswith("F") else 0.1), name
+    assert lumped.model.cable.Ks == ArmModel.reference().cable.Ks  # assumed, as reported
+
+
+def test_identification_refuses_a_run_without_motion():
+    t = np.arange(0.0, 12.0, 1e-3)
+    still = np.tile([-1.5, 0.0], (len(t), 1))
+    with pytest.raises(ValueError, match="rank|not physical"):
+        identify(Record(t, still, np.tile([0.2, 0.0], (len(t), 1))))
+    with pytest.raises(ValueError, match="too short"):
+        identify(Record(t[:3000], still[:3000], still[:3000]))
