@@ -21,7 +21,7 @@ RES = np.deg2rad(0.009)
 
 def perturbed() -> ArmModel:
     """Our arm with masses, inertias and friction changed by up to 30 % and the cables half as stiff."""
-    arm = TwoLinkArm(m1=1.3, m2=0.45, I1=1.3 * 0.0075, I2=0.7 * 0.003125)
+    arm = TwoLinkArm(m1=1.3, m2=0.42, I1=1.3 * 0.0075, I2=0.7 * 0.003125)
     cable = replace(CableParameters(), J=(0.024, 0.012), Dm=(0.24, 0.12), Ks=(400.0, 250.0), Fc=(0.39, 0.14),
                     Fv=(0.07, 0.104))
     return ArmModel(arm.base_arm(), cable)
@@ -112,3 +112,27 @@ def test_identification_refuses_a_run_without_motion():
         identify(Record(t, still, np.tile([0.2, 0.0], (len(t), 1))))
     with pytest.raises(ValueError, match="too short"):
         identify(Record(t[:3000], still[:3000], still[:3000]))
+
+
+@pytest.mark.ros
+@pytest.mark.process
+@pytest.mark.slow
+def test_the_experiment_on_sim_plant_identifies_the_arm_it_runs(tmp_path):
+    """cfontsm identify --excite sim on sim_plant running a perturbed arm (plant_file), then
+    cfontsm identify BAG: the scenario it writes has that arm's base parameters within 10 %,
+    friction within 20 %, and Ks (halved) within 10 %; the bag holds the excitation it ran."""
+    from cfontsm_ros.tools.cli import main
+
+    truth = perturbed()
+    truth_file = tmp_path / "truth.yaml"
+    truth_file.write_text(yaml.safe_dump({"name": "truth", "plant": {"model": truth.to_mapping(12)}}))
+    bag, out = tmp_path / "run", tmp_path / "my_arm.yaml"
+    assert main(["identify", "--excite", "sim", "--record", str(bag), "--duration", "20", "--period", "5",
+                 "--harmonics", "8", "--state-timeout", "0.5", "--plant-param", f"plant_file:={truth_file}"]) == 0
+    assert (bag / "metadata.yaml").is_file() and Scenario.load(bag / "excitation.yaml").reference["type"] == "sinusoids"
+    assert main(["identify", str(bag), "--out", str(out)]) == 0
+    assert out.with_name("my_arm_torques.png").is_file()
+    found, true = Scenario.load(out).plant["model"], truth.to_mapping()
+    assert max(_errors(found, true, ("p1", "p2", "p3", "p4", "p5")).values()) < 0.10, found
+    assert max(_errors(found, true, ("Fc", "Fv")).values()) < 0.20, found
+    assert _errors(found, true, ("Ks",))["Ks"] < 0.10, found

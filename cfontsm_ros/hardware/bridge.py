@@ -3,7 +3,10 @@
 Joint side in, motor side out: :meth:`Bridge.cycle` takes every feedback frame that arrived,
 checks the drives, the bus and the joint limits, and sends one cycle of motor torques, zero
 unless the bridge is running and the command is fresh. Faults latch: zero torque, drives
-disabled, until :meth:`reset_fault` and :meth:`enable`. Times: ``now`` is time.monotonic() (s),
+disabled, until :meth:`reset_fault` and :meth:`enable`. Where the drives' encoders see the
+motors (an ``estimator`` given), the link angle is estimated from the motor angle and torque
+(:class:`~cfontsm_ros.control.link_estimate.LinkEstimator`), and the limits are checked on what
+was measured, the motor side. Times: ``now`` is time.monotonic() (s),
 but command stamps are checked against the caller's system clock (the ROS clock without
 use_sim_time) and how long ago the command arrived.
 """
@@ -22,21 +25,33 @@ from .transmission import Transmission
 
 @dataclass
 class JointSample:
-    """Newest feedback on the joint side: rad, rad/s, N m; ``stamp`` is the bus timestamp (s)."""
+    """Newest feedback on the joint side: rad, rad/s, N m; ``stamp`` is the bus timestamp (s).
+    With an estimator, ``th`` and ``dth`` are the motor angle and velocity measured (over the
+    ratio) and ``q``, ``dq`` the link's estimated; else ``th`` and ``dth`` are None."""
     q: np.ndarray
     dq: np.ndarray
     tau: np.ndarray
     stamp: float
+    th: np.ndarray | None = None
+    dth: np.ndarray | None = None
+
+    @property
+    def measured(self) -> tuple[np.ndarray, np.ndarray]:
+        """The angles and velocities the encoders measured (rad, rad/s, joint side)."""
+        return (self.q, self.dq) if self.th is None else (self.th, self.dth)
 
 
 class Bridge:
     def __init__(self, drives: Drives, joints, transmission: Transmission, torque_limit,
                  velocity_limit, position_lower, position_upper, command_timeout: float = 0.02,
                  feedback_timeout: float = 0.02, enable_timeout: float = 1.0, drive_timeout: float = 0.0,
-                 clock_skew: float = 0.005):
+                 clock_skew: float = 0.005, estimator=None):
         """Limits are joint side, one per joint: N m, rad/s, rad. ``drive_timeout``: the drives'
         own timeout on commands (s, 0: none); a cycle later than it is a fault too.
-        ``clock_skew``: how far (s) a command's stamp may lie in the future of this host's clock."""
+        ``clock_skew``: how far (s) a command's stamp may lie in the future of this host's clock.
+        ``estimator``: the drives measure the motor angles; ``estimator.update(stamp, th, tau, dth)``
+        gives the link's ``(q, dq)`` (lists, joint side) each cycle: ``stamp`` the newest
+        feedback's bus time, ``tau`` the torque the drives reported the cycle before (what acted since)."""
         self.drives, self.tr = drives, transmission
         self.jmap = JointMap(joints)
         n = len(self.jmap.joints)
@@ -56,6 +71,8 @@ class Bridge:
         drives.check_limits(transmission, self.torque_limit, self.velocity_limit, self.lower, self.upper)
         self.command_timeout, self.feedback_timeout, self.enable_timeout = command_timeout, feedback_timeout, enable_timeout
         self.clock_skew = clock_skew
+        self.estimator = estimator
+        self._tau_before = [0.0] * len(joints)  # N m, joint side: the drives' last report
         # the longest cycle gap while running, and what a longer one means
         self._late = (feedback_timeout, f"drives unwatched for over the feedback timeout ({feedback_timeout * 1e3:.0f} ms)")
         if 0 < drive_timeout < feedback_timeout:
@@ -124,6 +141,11 @@ class Bridge:
         s.dq = self.tr.velocity_to_joint(d.velocity)
         s.tau = self.tr.torque_to_joint(d.torque)
         s.stamp = d.stamp
+        if self.estimator is not None and math.isfinite(s.stamp):  # the drives measured the motors: estimate the link
+            s.th, s.dth = s.q, s.dq
+            q, dq = self.estimator.update(s.stamp, s.th.tolist(), self._tau_before, s.dth.tolist())
+            s.q, s.dq = np.array(q), np.array(dq)
+            self._tau_before = s.tau.tolist()
         if self.mode is not Mode.FAULT:
             cause = self._check(now, s)
             if cause:
@@ -167,11 +189,12 @@ class Bridge:
                 return (f"no feedback from drive {d.ids[i]} ({j[i]}) for {age * 1e3:.1f} ms "
                         f"(limit {self.feedback_timeout * 1e3:.0f} ms)")
         if self.mode is Mode.RUNNING:
-            over = np.abs(s.dq) > self.velocity_limit
+            q, dq = s.measured
+            over = np.abs(dq) > self.velocity_limit
             if over.any():
                 i = int(np.argmax(over))
-                return f"{j[i]} velocity {s.dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
-            if (outside := self._outside(s.q)):
+                return f"{j[i]} velocity {dq[i]:.3f} rad/s over its limit {self.velocity_limit[i]:g}"
+            if (outside := self._outside(q)):
                 return outside
         return ""
 
@@ -205,7 +228,7 @@ class Bridge:
             return True, "already running"
         if not np.isfinite(self.sample.stamp):
             return False, "no feedback from the drives yet"
-        if (outside := self._outside(self.sample.q)):
+        if (outside := self._outside(self.sample.measured[0])):
             return False, f"{outside}: move it back inside while disabled"
         self.mode, self._enabled_at = Mode.RUNNING, now
         return True, "enabling the drives"

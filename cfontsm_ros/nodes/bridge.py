@@ -5,6 +5,10 @@ Each cycle of a steady timer at ``rate_hz`` it takes the feedback that arrived, 
 feedback), takes the newest ``motor_torque_cmd`` if it is fresh, finite and names only known
 joints, limits it and sends it. Services ``~/enable`` (SetBool), ``~/reset_fault`` and, for
 MIT motors, ``~/set_zero`` (Trigger). Safety logic: :mod:`cfontsm_ros.hardware.bridge`.
+With ``feedback: motor`` (the drives' encoders see the motors, as MIT actuators' do) the link
+angle on ``joint_states`` is estimated from the motor angle and torque
+(:mod:`cfontsm_ros.control.link_estimate`, ``link_estimate.*``), and what was measured goes out
+on ``motor_states`` (the motor angle over the ratio, rad, rad/s, N m).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
+from ..control.link_estimate import LinkEstimator
 from ..hardware.bridge import Bridge
 from ..hardware.drives import drives_class
 from ..runtime.checks import Mode
@@ -76,6 +81,17 @@ class BridgeNode(Node):
             # of the stamp's age as large, so a larger one wants a better clock sync).
             clock_skew=p("clock_skew", 0.005, "how far a command's stamp may be ahead of this host's clock, s",
                          0.0, 0.1))
+        self.feedback = p("feedback", "link", "what the drives' encoders see: link (a joint encoder, dual loop) or "
+                          "motor (the link angle is then estimated, link_estimate.*)")
+        if self.feedback not in ("link", "motor"):
+            raise ValueError(f"parameter 'feedback' = {self.feedback!r}: link or motor")
+        self.estimate = dict(
+            J=p("link_estimate.J", [0.02, 0.015], "motor and reducer inertia at the joint, kg m^2 (cfontsm identify)"),
+            Dm=p("link_estimate.Dm", [0.2, 0.15], "motor damping at the joint, N m s/rad"),
+            Ks=p("link_estimate.Ks", [800.0, 500.0], "cable stiffness, N m/rad"),
+            Ds=p("link_estimate.Ds", [2.0, 1.2], "cable damping, N m s/rad"),
+            cutoff_hz=p("link_estimate.cutoff_hz", 50.0, "low-pass of the deflection estimate, Hz", 1.0, 200.0))
+        self._link_estimator = self._estimator(n)
         if 0 < hw.drive_timeout_ms < 5e3 / self.rate_hz:
             raise ValueError(f"parameter 'drive_timeout_ms' = {hw.drive_timeout_ms}: 0 or at least 5 cycles "
                              f"({5e3 / self.rate_hz:g} ms at {self.rate_hz:g} Hz)")
@@ -98,7 +114,7 @@ class BridgeNode(Node):
         motor_limit = abs(hw.transmission.torque_to_motor(limits["torque_limit"])).tolist()  # N m, motor side
         self.drives = drives = drives_class(hw.protocol).from_config(self.bus, hw, motor_limit, self.rate_hz)
         self.bridge = Bridge(drives, hw.joints, hw.transmission, drive_timeout=hw.drive_timeout_ms * 1e-3,
-                             **timeouts, **limits)
+                             **timeouts, **limits, estimator=self._link_estimator)
         self.bridge.start()
         self._cmd: JointState | None = None
         self._cmd_at = -math.inf                # time.monotonic() when it arrived
@@ -110,20 +126,36 @@ class BridgeNode(Node):
 
         self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
+        self._pub_motor = self.create_publisher(JointState, "motor_states", STREAM_PUB) if self.feedback == "motor" else None
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(SetBool, "~/enable", self._on_enable)
         self.create_service(Trigger, "~/reset_fault", self._on_reset_fault)
         if drives.can_set_zero:
             self.create_service(Trigger, "~/set_zero", self._on_set_zero)
         self._msg = JointState(name=hw.joints)
+        self._motor_msg = JointState(name=hw.joints)
         self.create_timer(1.0 / self.rate_hz, self._cycle, clock=STEADY)
         self.create_timer(0.1, self._check_commanders, clock=STEADY)
         self.create_timer(1.0, self._diagnostics, clock=STEADY)
-        start_recording(self, ["joint_states", "motor_torque_cmd", "diagnostics"])
+        start_recording(self, ["joint_states", *(["motor_states"] if self._pub_motor else []), "motor_torque_cmd",
+                               "diagnostics"])
         self.get_logger().info(f"{hw.protocol} drives {hw.node_ids} for {hw.joints} on "
                                f"{hw.interface}:{hw.channel} at {self.rate_hz:g} Hz; disabled until ~/enable")
         if not hw.drive_timeout_ms:
             self.get_logger().warning("drive_timeout_ms is 0: if this process stalls, the drives keep the last torque")
+
+    def _estimator(self, n: int) -> LinkEstimator | None:
+        """With ``feedback: motor``, the link-angle estimator from ``link_estimate.*``."""
+        if self.feedback == "link":
+            return None
+        e = self.estimate
+        for k in ("J", "Dm", "Ks", "Ds"):
+            if len(e[k]) != n:
+                raise ValueError(f"parameter 'link_estimate.{k}' = {list(e[k])}: needs one value per joint ({n})")
+        try:
+            return LinkEstimator(e["J"], e["Dm"], e["Ks"], e["Ds"], e["cutoff_hz"])
+        except ValueError as exc:
+            raise ValueError(f"parameters 'link_estimate.*': {exc}") from None
 
     def _on_set(self, params) -> SetParametersResult:
         """Validate the whole set; :meth:`_after_set` applies it only once it is accepted."""
@@ -190,6 +222,11 @@ class BridgeNode(Node):
                               ros_now - Duration(seconds=now - float(self.drives.received_at.max()))).to_msg()
             m.position, m.velocity, m.effort = s.q.tolist(), s.dq.tolist(), s.tau.tolist()
             self._pub.publish(m)
+            if self._pub_motor is not None:
+                mm = self._motor_msg
+                mm.header.stamp = m.header.stamp
+                mm.position, mm.velocity, mm.effort = s.th.tolist(), s.dth.tolist(), m.effort
+                self._pub_motor.publish(mm)
         self._stats.tick(start, ready, time.perf_counter())
 
     def _command(self, now: float, ros_now):
@@ -239,7 +276,11 @@ class BridgeNode(Node):
                       bus_load=f"{load:.3f}", bus_error=d.bus_error or "none",
                       unexpected_frames=d.unexpected_frames, last_unexpected_frame=d.last_unexpected or "none",
                       internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
-                      saturated_cycles=b.saturated_cycles, **loop_values(s))
+                      saturated_cycles=b.saturated_cycles, feedback=self.feedback, **loop_values(s))
+        if b.estimator is not None and b.sample.th is not None:  # the cable's deflection the estimate takes off
+            values["link_estimate"] = (f"Ks {list(self.estimate['Ks'])} N m/rad, J {list(self.estimate['J'])} kg m^2, "
+                                       f"cutoff {self.estimate['cutoff_hz']:g} Hz")
+            values["deflection_mrad"] = str([round(1e3 * x, 3) for x in (b.sample.th - b.sample.q)])
         why = b.cause or (f"zero torque, {b.command_issue}" if bus_level != level else "")
         statuses = [status(self, "bus", bus_level, b.mode.value + (f": {why}" if why else ""), values)]
         for i, nid in enumerate(d.ids):

@@ -2,7 +2,8 @@
 bus, standing in for the arm the way ``sim_plant`` does, but through the whole CAN path:
 the bridge's frames, state machine, limits and faults. One process instead of two bus
 clients and a relay, so a small machine keeps up at 1 kHz. Takes the hardware YAML
-(``config/hardware_mit.yaml`` or ``hardware_cia402.yaml``); ``can.*`` are set to virtual.
+(``config/hardware_mit.yaml`` or ``hardware_cia402.yaml``); ``can.*`` are set to virtual, and
+the bridge's ``feedback`` to what the emulated drives' encoders see (``feedback``, default motor).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ def _nodes():
     bus = [Parameter("can.interface", value="virtual"), Parameter("can.channel", value="emulated_arm")]
     emulator = DriveEmulatorNode(parameter_overrides=bus)   # powered before the master starts
     try:
-        return [emulator, BridgeNode(parameter_overrides=bus)]
+        return [emulator, BridgeNode(parameter_overrides=bus + [Parameter("feedback", value=emulator.emu.feedback)])]
     except Exception:
         emulator.safe_stop()
         raise

@@ -17,9 +17,10 @@ from .sim import Run, simulate
 
 def run_one(scenario: Scenario, kind: str, gain_files=(), gains=None, label="") -> tuple[Run, dict]:
     ctrl = scenario.controller(kind, gain_files, gains)
-    run = simulate(ctrl, scenario.make_plant(), scenario.make_reference(), scenario.duration,
+    plant = scenario.make_plant()
+    run = simulate(ctrl, plant, scenario.make_reference(), scenario.duration,
                    scenario.dt, encoder=scenario.make_encoder(), actuator=scenario.make_actuator(),
-                   label=label)
+                   label=label, feedback=scenario.make_feedback(plant), tde_effort=scenario.tde_effort)
     return run, metrics(run, scenario.metrics_window, scenario.dt)
 
 

@@ -15,9 +15,11 @@ import yaml
 
 from ..config import config_dir, controller_gains, load_parameters
 from ..control import CONTROLLERS, Controller, make_controller
+from ..control.link_estimate import LinkEstimator
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 from ..plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm, changed
 from . import arm_model
+from .sim import MotorFeedback
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
@@ -27,7 +29,7 @@ _SECTION_KEYS = {
     "plant.actuator": {"mode", "delay_steps", "lag_s"},
     "plant.model": arm_model.KEYS,
     "disturbance": {"sinusoids", "steps"},
-    "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
+    "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed", "feedback", "estimate_cutoff_hz", "tde_torque"},
     "initial": {"q"},
     "reference": {"type", "offset", "components", "waypoints", "move_s", "dwell_s", "file"},
     "controllers": set(CONTROLLERS),
@@ -154,6 +156,8 @@ class Scenario:
         self.make_plant()
         self.make_actuator()
         self.make_encoder()
+        self.make_feedback(self.make_plant())
+        _ = self.tde_effort
         self._check_controllers()
 
     def _check_controllers(self) -> None:
@@ -207,6 +211,28 @@ class Scenario:
                                                                    ("noise_std_deg", 0.0))}
         return Encoder(2, np.deg2rad(deg["encoder_resolution_deg"]), np.deg2rad(deg["noise_std_deg"]),
                        _whole(s.get("seed", 0), "sensors.seed"))
+
+    def make_feedback(self, plant: CableDrivenArm) -> MotorFeedback | None:
+        """``sensors.feedback: motor``: the encoders on the motors and the link angle estimated
+        (:class:`~cfontsm_ros.control.link_estimate.LinkEstimator`, knowing the plant's J, Dm, Ks,
+        Ds, cutoff ``sensors.estimate_cutoff_hz``, default 50 Hz); ``link`` (the default): None."""
+        kind = self.sensors.get("feedback", "link")
+        if kind not in ("link", "motor"):
+            raise ValueError(f"sensors.feedback must be link or motor, got {kind!r}")
+        if kind == "link":
+            return None
+        c = plant.cable
+        cutoff = _float(self.sensors.get("estimate_cutoff_hz", 50.0), "sensors.estimate_cutoff_hz")
+        return MotorFeedback(self.make_encoder(), LinkEstimator(c.J, c.Dm, c.Ks, c.Ds, cutoff))
+
+    @property
+    def tde_effort(self) -> bool:
+        """``sensors.tde_torque: effort``: the TDE takes the torque applied, as the node's
+        ``tde_torque: effort`` takes the joint state's; ``command`` (the default): its own output."""
+        kind = self.sensors.get("tde_torque", "command")
+        if kind not in ("command", "effort"):
+            raise ValueError(f"sensors.tde_torque must be command or effort, got {kind!r}")
+        return kind == "effort"
 
     def make_reference(self):
         r = dict(self.reference) or {"type": "sinusoids",

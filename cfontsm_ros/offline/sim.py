@@ -1,6 +1,7 @@
 """Offline closed loop: controller + plant model + reference, sampled every dt, no ROS.
 
-Per period: the encoder measures the plant's joint angles, the controller computes a torque
+Per period: the encoder measures the plant's joint angles (or, with :class:`MotorFeedback`,
+the motor angles, from which the link angles are estimated), the controller computes a torque
 from them and the reference, the actuator applies it (limit, delay or lag), and the plant
 advances dt with it held. A run whose controller raises a control error (a non-finite
 measurement included), whose plant overflows, or whose error exceeds ``divergence_limit``
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..control import ControlError, Controller
+from ..control.link_estimate import LinkEstimator
 
 
 @dataclass
@@ -35,15 +37,32 @@ class Run:
         return self.q_d - self.q
 
 
+class MotorFeedback:
+    """What a controller gets where only the motors' encoders measure: ``encoder`` on the
+    plant's motor angles ``th``, made link angles by ``estimator`` from them and the torque
+    applied over the last period."""
+
+    def __init__(self, encoder, estimator: LinkEstimator):
+        self.encoder, self.estimator = encoder, estimator
+
+    def measure(self, t: float, plant, tau_applied, dt: float) -> np.ndarray:
+        th = self.encoder.measure(plant.th, dt)
+        return np.array(self.estimator.update(t, th.tolist(), list(tau_applied))[0])
+
+
 def simulate(controller: Controller, plant, reference, duration: float, dt: float, *,
              encoder=None, actuator=None, divergence_limit: float = 10.0,
-             label: str = "", log_motor: bool = False) -> Run:
+             label: str = "", log_motor: bool = False, feedback: MotorFeedback | None = None,
+             tde_effort: bool = False) -> Run:
     """Run ``duration`` s from the plant's current state; the controller is reset first.
 
     ``plant`` has ``q`` and ``step(tau, dt)``; ``encoder`` (``measure(q, dt)``) and
     ``actuator`` (``apply(tau, dt)``) are optional. A ``label`` prints progress on stderr.
     ``log_motor`` also logs the plant's motor angles ``th`` and the torque applied (what an
-    identification experiment records).
+    identification experiment records). ``feedback`` (:class:`MotorFeedback`) measures in
+    place of ``encoder``. ``tde_effort``: the controller is told the torque applied over the
+    last period (as the node's ``tde_torque: effort`` takes it from the joint state), else it
+    takes its own last output.
     """
     k_max = int(round(duration / dt))
     n = controller.n
@@ -55,15 +74,21 @@ def simulate(controller: Controller, plant, reference, duration: float, dt: floa
     has_s = "s" in controller.signals
     controller.reset()
     reason, k, report = "", 0, time.monotonic() + 5.0
+    if feedback is not None:
+        feedback.estimator.reset()
+    u = np.zeros(n)
     refs = zip(qd_all, dqd_all, ddqd_all)
     for k, (q_d, dq_d, ddq_d) in enumerate(refs):
         q = plant.q
         if k % 10 == 0 and not np.max(np.abs(q_d - q)) < divergence_limit:  # NaN fails too
             reason = f"tracking error over {divergence_limit} rad or non-finite state at t = {t[k]:.3f} s"
             break
-        q_meas = encoder.measure(q, dt) if encoder is not None else q
+        if feedback is not None:
+            q_meas = feedback.measure(t[k], plant, u, dt)
+        else:
+            q_meas = encoder.measure(q, dt) if encoder is not None else q
         try:
-            tau = controller.update(t[k], q_meas, q_d, dq_d, ddq_d)
+            tau = controller.update(t[k], q_meas, q_d, dq_d, ddq_d, tau_applied=u if tde_effort else None)
         except ControlError as exc:
             reason = f"{type(exc).__name__} at t = {t[k]:.3f} s: {exc}"
             break

@@ -11,8 +11,9 @@ its tracking-error limit, and clamps its torque to the torque limit; on the arm 
 keeps its own soft position limits, velocity and torque limits.
 
 The fit (:func:`fit`): :mod:`cfontsm_ros.offline.identify` on the bag, a report, a plot of the
-measured and predicted torque, and a scenario file whose ``plant.model`` is the identified arm
-(the rest as ``nominal``), with the shipped TDE gains' ``Mbar`` checked against its ``M(q)``.
+measured and predicted torque, a scenario file whose ``plant.model`` is the identified arm
+(the rest as ``nominal``), with the shipped TDE gains' ``Mbar`` checked against its ``M(q)``,
+and the bridge's link-estimate parameters.
 """
 
 from __future__ import annotations
@@ -126,8 +127,10 @@ def _rounded(peaks: dict) -> dict:
 
 def fit(bag, out, plot_path=None, assumed_file=None, cutoff_hz: float = 5.0, torque_limit=(20.0, 10.0),
         name: str | None = None, command: str = "") -> identify.Identification:
-    """Identify the arm from ``bag``; write the scenario file ``out`` (``plant.model``) and the
-    torque plot (default beside ``out``); print the report and the Mbar checks."""
+    """Identify the arm from ``bag``; print the report and the Mbar checks; write the scenario
+    file ``out`` (``plant.model``, and ``sensors.feedback: motor`` where the run's link angles
+    were estimated from motor angles), the torque plot (default beside ``out``) and, where motor
+    angles were recorded, ``<out>_link_estimate.yaml`` (the bridge's ``link_estimate.*``)."""
     from ..records.experiment import read_experiment
 
     out = Path(out)
@@ -153,11 +156,22 @@ def fit(bag, out, plot_path=None, assumed_file=None, cutoff_hz: float = 5.0, tor
                                                  f"({datetime.date.today().isoformat()}), nominal's reference")
     sc["plant"] = {"model": r.model.to_mapping(), "torque_limit": [float(x) for x in torque_limit],
                    "actuator": sc["plant"]["actuator"]}
+    if feedback == "estimated":  # the arm runs on motor encoders: tune it so
+        sc["sensors"].update(feedback="motor", tde_torque="effort")
     header = [f"# Made by: {command}" if command else "# Made by cfontsm identify"]
     header += [f"# {line}" for line in (text + "\n" + "\n".join(checks)).splitlines()]
     out.write_text("\n".join(header) + "\n" + yaml.safe_dump(sc, sort_keys=False, default_flow_style=None))
     Scenario.load(out)  # what it wrote reads back as a scenario
     print(f"wrote {out}")
+    if r.drive is not None:
+        bridge = out.with_name(out.stem + "_link_estimate.yaml")
+        c = r.model.cable
+        params = {k: [float(f"{x:.6g}") for x in getattr(c, k)] for k in ("J", "Dm", "Ks", "Ds")}
+        bridge.write_text(f"# The identified drive and cable of {out.name}, for the bridge's link-angle estimate on motor\n"
+                          "# encoders (feedback: motor): a second --params-file of the bridge.\n"
+                          + yaml.safe_dump({"bridge": {"ros__parameters": {"link_estimate": params}}},
+                                           default_flow_style=None))
+        print(f"wrote {bridge}")
     return r
 
 
