@@ -517,3 +517,26 @@ def test_a_silent_drive_on_a_device_clock_is_not_published_as_fresh(in_process):
     a.run(0.3)
     stamp = node._pub.sent[-1].header.stamp
     assert time.time() - (stamp.sec + 1e-9 * stamp.nanosec) > 0.25
+
+
+def test_motor_feedback_publishes_the_estimate_and_what_was_measured(in_process):
+    """feedback: motor: joint_states carry the link angle estimated, motor_states the drives'
+    motor angle, apart by the cable's deflection under the torque; the diagnostics say so. With
+    link feedback there is no motor_states publisher."""
+    assert in_process("mit").start()._pub_motor is None
+    a = in_process("mit", feedback="motor")
+    node = a.start()
+    node._pub, node._pub_motor, node._pub_diag = Published(), Published(), Published()
+    a.enable()
+    a.run(0.5, tau=[1.5, 0.8])
+    js, ms = node._pub.sent[-1], node._pub_motor.sent[-1]
+    assert js.header.stamp == ms.header.stamp and list(js.effort) == list(ms.effort)
+    deflection, plant = np.subtract(ms.position, js.position), a.emu.plant
+    assert deflection[0] > 5e-4                                                       # mrad under 1.5 N m
+    np.testing.assert_allclose(deflection, plant.th - plant.q, atol=1e-3)            # the cable's
+    np.testing.assert_array_equal(ms.position, node.bridge.sample.th)                # what the drives measured
+    np.testing.assert_array_equal(js.position, node.bridge.sample.q)
+    node._diagnostics()
+    values = {kv.key: kv.value for kv in node._pub_diag.sent[-1].status[0].values}
+    assert values["feedback"] == "motor" and "Ks [800.0, 500.0]" in values["link_estimate"], values
+    assert values["deflection_mrad"] == str([round(1e3 * x, 3) for x in node.bridge.sample.th - node.bridge.sample.q])

@@ -205,7 +205,8 @@ def main(argv=None) -> int:
                    help="instead of sim_plant: emulated_arm (bridge + drive_emulator of this protocol on a"
                         " virtual CAN bus)")
     d.add_argument("--feedback", choices=["link", "motor"], default="link",
-                   help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor")
+                   help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor (the"
+                        " bridge estimates the link angle; the controller takes config/motor_feedback.yaml's gains)")
     d.add_argument("--rate", type=float, help="controller (and bridge) rate, Hz (default: the config's 1000)")
     d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
     d.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",

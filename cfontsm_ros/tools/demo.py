@@ -21,7 +21,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
          feedback: str = "link", arm_params=(), rate_hz: float | None = None, record=None) -> dict:
     """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller +
     emulated_arm (bridge + drive_emulator on a virtual CAN bus), and measure them from the
-    topics. ``feedback``: what the emulated drives' encoders see (link or motor); ``rate_hz``
+    topics. ``feedback``: what the emulated drives' encoders see (link or motor; with motor the
+    bridge estimates the link angle and the controller takes ``config/motor_feedback.yaml``'s
+    gains, before ``controller_params``); ``rate_hz``
     overrides the controller's and the bridge's rate; ``record``: a bag directory for the run's
     topics (the ``recorder`` node)."""
     if not duration > 0:
@@ -41,12 +43,15 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}"])], \
             ["sim_plant"]
     extra = [f"state_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
+    if emulate and feedback == "motor":
+        controller_params = [cfg / "motor_feedback.yaml", *controller_params]
     if controller_type:
         extra.append(f"controller_type:={controller_type}")
     procs.insert(0, start_node("controller", [cfg / "controller.yaml", *controller_params], extra))
     names.insert(0, "controller")
     if record:  # stopped last, so it keeps the nodes' last messages
         topics = ["joint_states", "motor_torque_cmd", "controller/reference", "controller/state", "/diagnostics"]
+        topics += ["motor_states", "drive_emulator/plant_state"] if emulate else []  # with the emulator's ground truth
         procs.append(start_node("recorder", extra=[f"path:={Path(record).resolve()}",
                                                    f"topics:=[{','.join(topics)}]"]))
         names.append("recorder")

@@ -1,8 +1,8 @@
 # Only the motors' encoders measure (MIT actuators): the link angle is estimated from the motor
 # angle and the motor-side torque balance (the bridge's feedback: motor), the TDE takes the
-# torque the drives report, and the torque acts 3 periods after the sample, as measured
-# through the emulated CAN stack (the drives' sample to the command about 2-2.5 ms, then the
-# bridge's next cycle).
+# torque the drives report, and the torque acts 3 periods after the sample, as through the
+# emulated CAN stack (the drives' sample to the command about 2-2.5 ms, then the bridge's next
+# cycle).
 name: motor_feedback
 description: nominal, motor encoders only with the link angle estimated, TDE on the applied torque, 3 periods of delay
 duration: 20.0

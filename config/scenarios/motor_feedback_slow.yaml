@@ -1,5 +1,5 @@
-# motor_feedback with 5 periods of delay: a loaded computer's loop (the ROS stacks here ran
-# 4-5 periods behind when another job shared the cores).
+# motor_feedback with 5 periods of delay: the loop of a busy computer, 5 ms from the sample to
+# the torque.
 name: motor_feedback_slow
 description: nominal, motor encoders only with the link angle estimated, TDE on the applied torque, 5 periods of delay
 duration: 20.0
