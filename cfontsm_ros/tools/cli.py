@@ -139,22 +139,11 @@ def _demo(args) -> int:
     return 0 if s["ok"] else 1
 
 
-def _pair(text: str, option: str) -> tuple:
-    """``a,b`` (one number per joint) as a tuple of floats; ValueError naming the option."""
-    try:
-        values = tuple(float(x) for x in text.split(","))
-    except ValueError:
-        values = ()
-    if len(values) != 2:
-        raise ValueError(f"{option} {text!r}: two numbers, one per joint, as a,b")
-    return values
-
-
 def _identify(args) -> int:
     from . import identify
     from .observer import stop_on_signals
 
-    torque = _pair(args.torque_limit, "--torque-limit")
+    torque = tuple(args.torque_limit)
     if args.excite:
         if args.bag:
             raise ValueError(f"--excite records a new bag (--record); {args.bag} is one to fit: one or the other")
@@ -162,8 +151,7 @@ def _identify(args) -> int:
             raise ValueError("--excite needs --record DIR, the bag to write")
         _writable("--record", args.record, directory=True)
         from ..offline.excitation import Bounds
-        bounds = Bounds(_pair(args.lower, "--lower"), _pair(args.upper, "--upper"),
-                        _pair(args.max_velocity, "--max-velocity"), _pair(args.max_acceleration, "--max-acceleration"))
+        bounds = Bounds(tuple(args.lower), tuple(args.upper), tuple(args.max_velocity), tuple(args.max_acceleration))
         if args.domain_id is not None:
             os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
         with stop_on_signals():
@@ -258,11 +246,13 @@ def main(argv=None) -> int:
     i.add_argument("--period", type=float, default=10.0, help="s, the excitation's period (default 10)")
     i.add_argument("--harmonics", type=int, default=10, help="harmonics of 1 / period (default 10)")
     i.add_argument("--seed", type=int, default=0, help="the design's random seed")
-    i.add_argument("--lower", default="-2.4,-1.2", help="rad per joint, the excitation's box (default -2.4,-1.2)")
-    i.add_argument("--upper", default="-0.7,1.2", help="rad per joint (default -0.7,1.2)")
-    i.add_argument("--max-velocity", default="2.5,3.0", help="rad/s per joint (default 2.5,3.0)")
-    i.add_argument("--max-acceleration", default="15,20", help="rad/s^2 per joint (default 15,20)")
-    i.add_argument("--torque-limit", default="20,10", help="N m per joint: the controller's clamp (default 20,10)")
+    two = dict(nargs=2, type=float, metavar=("JOINT1", "JOINT2"))
+    i.add_argument("--lower", default=[-2.4, -1.2], help="rad, the excitation's box (default -2.4 -1.2)", **two)
+    i.add_argument("--upper", default=[-0.7, 1.2], help="rad (default -0.7 1.2)", **two)
+    i.add_argument("--max-velocity", default=[2.5, 3.0], help="rad/s (default 2.5 3.0)", **two)
+    i.add_argument("--max-acceleration", default=[15.0, 20.0], help="rad/s^2 (default 15 20)", **two)
+    i.add_argument("--torque-limit", default=[20.0, 10.0], help="N m: the controller's clamp, and the scenario's"
+                                                                " (default 20 10)", **two)
     i.add_argument("--params", action="append", default=[], help="with --excite: extra controller parameter file")
     i.add_argument("--plant-param", action="append", default=[], metavar="NAME:=VALUE",
                    help="with --excite sim|mit|cia402: a parameter of sim_plant or emulated_arm (repeatable),"
