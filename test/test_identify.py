@@ -136,3 +136,57 @@ def test_the_experiment_on_sim_plant_identifies_the_arm_it_runs(tmp_path):
     assert max(_errors(found, true, ("p1", "p2", "p3", "p4", "p5")).values()) < 0.10, found
     assert max(_errors(found, true, ("Fc", "Fv")).values()) < 0.20, found
     assert _errors(found, true, ("Ks",))["Ks"] < 0.10, found
+
+
+def _bag_of(run, path, motor_feedback: bool):
+    """An experiment's bag from an offline run, as the recorder writes one: joint_states (link
+    angles and the torque applied; with ``motor_feedback`` the motor angles, as a bridge's
+    estimate would be), motor_states, controller/reference and a bridge's diagnostics."""
+    from cfontsm_ros.records.bag_writer import TYPESTORE, BagWriter
+    T = TYPESTORE.types
+    js, arr = "sensor_msgs/msg/JointState", "diagnostic_msgs/msg/DiagnosticArray"
+    bag = BagWriter(path, {"/joint_states": js, "/motor_states": js, "/controller/reference": js, "/diagnostics": arr})
+
+    def state(t, pos, eff):
+        sec = int(t)
+        header = T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=int((t - sec) * 1e9)),
+                                         frame_id="")
+        m = T[js](header=header, name=["joint1", "joint2"], position=np.asarray(pos, float), velocity=np.zeros(2),
+                  effort=np.asarray(eff, float))
+        return TYPESTORE.serialize_cdr(m, js)
+
+    t0 = 1_800_000_000.0
+    q, th = np.round(run.q / RES) * RES, np.round(run.th / RES) * RES
+    for k in range(len(run.t)):
+        t, ns = t0 + run.t[k], int((t0 + run.t[k]) * 1e9)
+        bag.write("/joint_states", ns, state(t, th[k] if motor_feedback else q[k], run.tau_m[k]))
+        bag.write("/motor_states", ns, state(t, th[k], run.tau_m[k]))
+        bag.write("/controller/reference", ns, state(t, run.q_d[k], [0.0, 0.0]))
+        if k % 1000 == 0:
+            kv = T["diagnostic_msgs/msg/KeyValue"](key="feedback", value="motor" if motor_feedback else "link")
+            st = T["diagnostic_msgs/msg/DiagnosticStatus"](level=0, name="bridge: bus", message="", hardware_id="",
+                                                          values=[kv])
+            header = T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=int(t), nanosec=0), frame_id="")
+            bag.write("/diagnostics", ns, TYPESTORE.serialize_cdr(T[arr](header=header, status=[st]), arr))
+    bag.close()
+    return path
+
+
+@pytest.mark.slow
+def test_an_experiments_bag_is_read_as_what_was_measured(tmp_path):
+    """From the bag: link and motor angles where both were measured (every parameter fitted);
+    where a bridge's diagnostics say the joint states were estimated from motor angles, the
+    motor angles alone, fitted as a rigid arm with the cable assumed."""
+    from cfontsm_ros.records.experiment import read_experiment
+
+    truth = perturbed()
+    run = _experiment(tmp_path, truth)
+    record, feedback = read_experiment(_bag_of(run, tmp_path / "both", False))
+    assert feedback == "measured" and record.th is not None
+    r = identify(record)
+    assert r.assumed == {} and r.model.cable.Ks == pytest.approx(truth.cable.Ks, rel=0.1)
+    record, feedback = read_experiment(_bag_of(run, tmp_path / "motor", True))
+    assert feedback == "estimated" and record.th is None
+    np.testing.assert_allclose(record.q[-1], np.round(run.th[-1] / RES) * RES)
+    lumped = identify(record)
+    assert lumped.link.names == LUMPED and lumped.link["p4"] == pytest.approx(truth.arm.p4, rel=0.1)

@@ -153,11 +153,10 @@ class Scenario:
         if not 0 <= lo < hi <= self.duration:
             raise ValueError("metrics_window must lie in [0, duration]")
         self.make_reference()
-        self.make_plant()
         self.make_actuator()
         self.make_encoder()
         self.make_feedback(self.make_plant())
-        _ = self.tde_effort
+        _ = self.tde_effort  # a bad sensors.tde_torque raises
         self._check_controllers()
 
     def _check_controllers(self) -> None:
