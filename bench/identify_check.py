@@ -1,7 +1,7 @@
 """Benchmark: identification recovers an arm it was not told about, and gains tuned on the
 identified model do on that arm about as well as gains tuned on the arm itself.
 
-    python bench/identify_check.py --stack sim [--duration 60] [--budget 60] [--seed 1] [--out DIR]
+    python bench/identify_check.py --stack sim [--duration 60] [--budget 60] [--seed 1] [--out DIR] [--priority 50]
 
 The arm: ours with link 1's mass and inertia +30 %, link 2's mass and inertia -30 %, the
 motors' inertia and damping +20 % / -20 %, Coulomb friction +30 % / -30 %, viscous friction
@@ -67,7 +67,7 @@ def offline_experiment(true: ArmModel, duration: float, seed: int) -> Record:
     return Record(run.t, np.round(run.q / res) * res, run.tau_m, np.round(run.th / res) * res)
 
 
-def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: Path) -> Path:
+def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: Path, priority: int) -> Path:
     """``cfontsm identify --excite STACK`` with the arm as the plant's ``plant_file``; the bag."""
     from cfontsm_ros.tools.cli import main as cli
 
@@ -75,7 +75,7 @@ def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: 
     truth_file.write_text(yaml.safe_dump({"name": "truth", "plant": {"model": true.to_mapping(12)}}))
     bag = out / f"experiment_{stack}"
     code = cli(["identify", "--excite", stack, "--record", str(bag), "--duration", str(duration), "--seed", str(seed),
-                "--state-timeout", "0.1", "--plant-param", f"plant_file:={truth_file}"])
+                "--state-timeout", "0.1", "--priority", str(priority), "--plant-param", f"plant_file:={truth_file}"])
     if code != 0:
         sys.exit(f"the experiment on {stack} failed (exit {code})")
     return bag
@@ -122,6 +122,8 @@ def main() -> int:
     p.add_argument("--budget", type=int, default=60, help="tuning evaluations per gain set (default 60)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--out", help="directory for the bag, the identified scenario and the plot (default: a temporary one)")
+    p.add_argument("--priority", type=int, default=0, help="the experiment's loops under SCHED_FIFO (cfontsm identify"
+                                                           " --priority; for a computer other jobs share)")
     args = p.parse_args()
     out = Path(args.out or tempfile.mkdtemp(prefix="identify_check_"))
     out.mkdir(parents=True, exist_ok=True)
@@ -131,7 +133,7 @@ def main() -> int:
         r = identify(offline_experiment(true, args.duration, args.seed))
     else:
         from cfontsm_ros.tools.identify import fit
-        r = fit(ros_experiment(args.stack, true, args.duration, args.seed, out), out / "identified.yaml")
+        r = fit(ros_experiment(args.stack, true, args.duration, args.seed, out, args.priority), out / "identified.yaml")
     print(report(r))
     print(f"\nexperiment and fit: {time.perf_counter() - t0:.0f} s; the arm against the truth ({args.stack}):")
     print(f"{'parameter':<10} {'true':>10} {'identified':>11} {'error':>8} {'bound':>6}")

@@ -1,11 +1,15 @@
 """Benchmark: the emulated arm on motor encoders only, the link angle estimated by the bridge.
 
-    python bench/motor_feedback.py [--runs 3] [--duration 20] [--protocol mit] [--link]
+    python bench/motor_feedback.py [--runs 3] [--duration 20] [--protocol mit] [--link] [--priority 50]
 
 Runs ``cfontsm demo --emulate PROTOCOL --feedback motor`` (the controller with
-``config/motor_feedback.yaml``'s gains) ``--runs`` times, recording each run with the
-emulator's ground truth (``drive_emulator/plant_state``, the plant's link angle at 100 Hz);
-with ``--link`` a ``--feedback link`` run (a joint encoder) after each, for comparison. Per
+``config/motor_feedback.yaml``'s gains) ``--runs`` times, beside a ``recorder`` of the joint
+states, the reference and the emulator's ground truth (``drive_emulator/plant_state``, the
+plant's link angle at 100 Hz);
+with ``--link`` a ``--feedback link`` run (a joint encoder) after each, for comparison; with
+``--priority N`` the controller and the emulated arm run with ``thread_priority`` and
+``middleware_priority`` N (SCHED_FIFO, the checklist's step 6, for a computer other jobs share),
+and the recorder at a tenth of N, so that it keeps up with the 1 kHz topics. Per
 run: whether it ended running, the controller's rate and overruns, the load average over the
 run (the machine is shared), the tracking RMSE of the true link angle against the reference
 (mrad, after the first 5 s), the demo's own RMSE (of what the controller saw: the estimate),
@@ -25,6 +29,9 @@ from rosbags.rosbag2 import Reader
 
 from cfontsm_ros.records.bag_writer import TYPESTORE
 from cfontsm_ros.tools.demo import demo
+from cfontsm_ros.tools.processes import start_node, stop_node
+
+TOPICS = ["joint_states", "controller/reference", "drive_emulator/plant_state"]
 
 
 def _series(bag, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -40,16 +47,25 @@ def _series(bag, name: str) -> tuple[np.ndarray, np.ndarray]:
     return np.array(t)[order], np.array(x)[order]
 
 
-def truth_figures(bag, t_from: float = 5.0) -> dict:
+def truth_figures(bag, t_from: float = 5.0, gap: float = 0.01) -> dict:
     """Tracking RMSE of the true link angle against the reference, and the estimate's RMS error
-    against the true link angle (mrad per joint), at the ground truth's stamps."""
+    against the true link angle (mrad per joint), at the ground truth's stamps where the
+    reference and the joint states both have samples within ``gap`` s on either side (a
+    recorder that fell behind drops messages: no interpolation across its gaps)."""
     t_true, q_true = _series(bag, "plant_state")
     t_ref, q_ref = _series(bag, "reference")
     t_js, q_js = _series(bag, "joint_states")
-    if len(t_ref) < 10 or len(t_true) < 10:
+    if len(t_ref) < 10 or len(t_true) < 10 or len(t_js) < 10:
         return {}
-    sel = (t_true >= t_ref[0] + t_from) & (t_true <= t_ref[-1])
+
+    def bracketed(ts):
+        i = np.clip(np.searchsorted(ts, t_true), 1, len(ts) - 1)
+        return (t_true - ts[i - 1] < gap) & (ts[i] - t_true < gap) & (t_true >= ts[0]) & (t_true <= ts[-1])
+
+    sel = bracketed(t_ref) & bracketed(t_js) & (t_true >= t_ref[0] + t_from)
     t = t_true[sel]
+    if len(t) < 10:
+        return {}
 
     def at(ts, xs):
         return np.column_stack([np.interp(t, ts, xs[:, j]) for j in range(xs.shape[1])])
@@ -57,13 +73,25 @@ def truth_figures(bag, t_from: float = 5.0) -> dict:
     e_track = at(t_ref, q_ref) - q_true[sel]
     e_est = at(t_js, q_js) - q_true[sel]
     return {"true_rmse_mrad": (1e3 * np.sqrt(np.mean(e_track**2, axis=0))).tolist(),
-            "estimate_rms_error_mrad": (1e3 * np.sqrt(np.mean(e_est**2, axis=0))).tolist()}
+            "estimate_rms_error_mrad": (1e3 * np.sqrt(np.mean(e_est**2, axis=0))).tolist(), "truth_samples": len(t)}
 
 
-def one(protocol: str, feedback: str, duration: float, out: Path, k: int) -> dict:
+def one(protocol: str, feedback: str, duration: float, out: Path, k: int, priority: int) -> dict:
     bag = out / f"{feedback}_{k}"
+    params = []
+    if priority:
+        params.append(out / "priority.yaml")
+        params[0].write_text(f"/**:\n  ros__parameters:\n    thread_priority: {priority}\n"
+                             f"    middleware_priority: {priority}\n")
+    low = max(1, priority // 10) if priority else 0
+    recorder = start_node("recorder", extra=[f"path:={bag}", f"topics:=[{','.join(TOPICS)}]",
+                                             f"thread_priority:={low}", f"middleware_priority:={low}"])
     load0 = os.getloadavg()[0]
-    s = demo(duration, plot_dir=None, emulate=protocol, feedback=feedback, record=bag)
+    try:
+        s = demo(duration, plot_dir=None, controller_params=params, emulate=protocol, feedback=feedback,
+                 arm_params=params)
+    finally:
+        stop_node(recorder)
     s["load"] = (load0 + os.getloadavg()[0]) / 2
     s.update(truth_figures(bag))
     return s
@@ -75,7 +103,8 @@ def line(k: int, feedback: str, s: dict) -> str:
     return (f"run {k} {feedback:5s} {'ok    ' if s['ok'] else 'FAILED'} controller {d.get('rate_hz', '?')} Hz, "
             f"overruns {d.get('overruns', '?')}/{d.get('ticks', '?')}, load {s['load']:.1f}; true RMSE "
             f"{f(s.get('true_rmse_mrad'))} mrad, demo RMSE {f(s.get('rmse_mrad'))} mrad, estimate error "
-            f"{f(s.get('estimate_rms_error_mrad'))} mrad" + ("" if s["ok"] else f"; {'; '.join(s['failures'])}"))
+            f"{f(s.get('estimate_rms_error_mrad'))} mrad ({s.get('truth_samples', 0)} samples)"
+            + ("" if s["ok"] else f"; {'; '.join(s['failures'])}"))
 
 
 def main() -> int:
@@ -84,12 +113,13 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=20.0, help="s per run (default 20)")
     p.add_argument("--protocol", choices=["mit", "cia402"], default="mit")
     p.add_argument("--link", action="store_true", help="a --feedback link run after each, for comparison")
+    p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority of the loops (default 0: normal)")
     args = p.parse_args()
     out = Path(tempfile.mkdtemp(prefix="motor_feedback_"))
     failed = 0
     for k in range(1, args.runs + 1):
         for feedback in ("motor", "link") if args.link else ("motor",):
-            s = one(args.protocol, feedback, args.duration, out, k)
+            s = one(args.protocol, feedback, args.duration, out, k, args.priority)
             failed += not s["ok"]
             print(line(k, feedback, s), flush=True)
     print(f"bags in {out}")

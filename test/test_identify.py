@@ -74,17 +74,22 @@ def _experiment(tmp_path, truth: ArmModel, duration=20.0, period=5.0):
     return run
 
 
+@pytest.fixture(scope="module")
+def offline_run(tmp_path_factory):
+    """The perturbed arm's experiment, offline (a few seconds to simulate: shared)."""
+    return _experiment(tmp_path_factory.mktemp("experiment"), perturbed())
+
+
 def _errors(found: dict, true: dict, keys) -> dict:
     return {k: np.abs(np.subtract(found[k], true[k]) / np.asarray(true[k])).max() for k in keys}
 
 
 @pytest.mark.slow
-def test_identification_recovers_a_perturbed_arm(tmp_path):
+def test_identification_recovers_a_perturbed_arm(offline_run):
     """With motor angles: base parameters within 10 %, friction within 20 % (the issue's bounds);
     the drive and cable within 10 %, Ks halved included. Link angles only: the lumped
     combinations within the same bounds."""
-    truth = perturbed()
-    run = _experiment(tmp_path, truth)
+    truth, run = perturbed(), offline_run
     q, th = np.round(run.q / RES) * RES, np.round(run.th / RES) * RES
     r = identify(Record(run.t, q, run.tau_m, th))
     assert r.link.names == RIGID and r.assumed == {}
@@ -103,6 +108,21 @@ def test_identification_recovers_a_perturbed_arm(tmp_path):
     for name, value in expected.items():
         assert lumped.link[name] == pytest.approx(value, rel=0.2 if name.startswith("F") else 0.1), name
     assert lumped.model.cable.Ks == ArmModel.reference().cable.Ks  # assumed, as reported
+
+
+@pytest.mark.slow
+def test_a_recording_with_gaps_leaves_them_out(offline_run):
+    """Samples dropped in bursts (a recorder that fell behind): the fit leaves the gaps out,
+    says so, and recovers the arm as closely as from a whole run (within 1 %; fitted across
+    the gaps, the interpolated stretches made it 4 % on p2, p3 and friction)."""
+    run, truth = offline_run, perturbed().to_mapping()
+    keep = np.ones(len(run.t), bool)
+    for start in np.arange(2000, len(run.t) - 1000, 4000):  # 0.1 s lost every 4 s
+        keep[start:start + 100] = False
+    q, th = np.round(run.q / RES) * RES, np.round(run.th / RES) * RES
+    r = identify(Record(run.t[keep], q[keep], run.tau_m[keep], th[keep]))
+    assert r.gaps == 5 and 4.0 < r.left_out < 7.0, (r.gaps, r.left_out)
+    assert max(_errors(r.model.to_mapping(), truth, ("p1", "p2", "p3", "p4", "p5", "Fc", "Fv")).values()) < 0.01
 
 
 def test_identification_refuses_a_run_without_motion():
@@ -173,14 +193,13 @@ def _bag_of(run, path, motor_feedback: bool):
 
 
 @pytest.mark.slow
-def test_an_experiments_bag_is_read_as_what_was_measured(tmp_path):
+def test_an_experiments_bag_is_read_as_what_was_measured(tmp_path, offline_run):
     """From the bag: link and motor angles where both were measured (every parameter fitted);
     where a bridge's diagnostics say the joint states were estimated from motor angles, the
     motor angles alone, fitted as a rigid arm with the cable assumed."""
     from cfontsm_ros.records.experiment import read_experiment
 
-    truth = perturbed()
-    run = _experiment(tmp_path, truth)
+    truth, run = perturbed(), offline_run
     record, feedback = read_experiment(_bag_of(run, tmp_path / "both", False))
     assert feedback == "measured" and record.th is not None
     r = identify(record)

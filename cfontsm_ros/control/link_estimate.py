@@ -64,9 +64,8 @@ class LinkEstimator:
     def update(self, t: float, th, tau_m, dth=None) -> tuple[list, list | None]:
         """One sample at ``t`` (s): motor angles ``th`` (rad), the torque ``tau_m`` (N m) that acted
         since the last sample, optionally the motor velocity ``dth`` (rad/s, measured); returns
-        ``(q_hat, dq_hat)``,
-        ``dq_hat = dth - d(delta_hat)/dt`` (None without ``dth``). A sample no newer than the
-        last one changes nothing."""
+        ``(q_hat, dq_hat)``, ``dq_hat = dth - d(delta_hat)/dt`` (None without ``dth``). A sample
+        no newer than the last one advances nothing."""
         if not self.started:
             self._start(t, th, tau_m)
         elif t > self._t:

@@ -102,7 +102,8 @@ class Identification:
     None without motor angles), ``assumed`` (the parameters not identified, taken from the
     assumed model), the regressor's condition number (columns scaled to unit norm), the held-out
     torque RMSE per joint (N m) and its share of the held-out torque's RMS, the torque shift
-    (s) used, and the held-out torque measured and predicted (for the plot)."""
+    (s) used, the held-out torque measured and predicted (for the plot), the samples fitted, and
+    the gaps in the recording with the seconds left out around them."""
 
     model: ArmModel
     link: Estimate
@@ -114,6 +115,8 @@ class Identification:
     shift: float
     held_out: dict = field(default_factory=dict)
     samples: int = 0
+    gaps: int = 0
+    left_out: float = 0.0
 
 
 def regressor(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, v_eps: float = CableParameters.v_eps,
@@ -145,11 +148,15 @@ class Experiment:
     and the torque filtered forwards and backwards by a 4th order Butterworth low-pass at
     ``cutoff_hz`` (filtering the columns, not the signals, keeps a nonlinear term such as
     ``Fc tanh(dq / v_eps)`` consistent with the filtered torque), ``trim_s`` cut from both
-    ends and decimated to ``decimate_to_hz``. :meth:`equations` takes the torque ``shift`` s
+    ends and decimated to ``decimate_to_hz``. Where a signal has no sample for over ``max_gap``
+    s (a recorder that fell behind drops messages) the run is left out for ``margin_s`` s on
+    either side, where the filters smear what interpolating across the gap made up
+    (:attr:`left_out`, s, and :attr:`gaps`). :meth:`equations` takes the torque ``shift`` s
     later than its stamps say."""
 
     def __init__(self, record: Record, v_eps: float, cutoff_hz: float = 5.0, prefilter_hz: float = 40.0,
-                 rate_hz: float = 1000.0, decimate_to_hz: float = 50.0, trim_s: float = 1.0):
+                 rate_hz: float = 1000.0, decimate_to_hz: float = 50.0, trim_s: float = 1.0, max_gap: float = 0.005,
+                 margin_s: float = 0.5):
         t0, t1 = float(record.t[0]), float(record.t[-1])
         if t1 - t0 < 4 * trim_s + 2.0:
             raise ValueError(f"the run is {t1 - t0:.2f} s long: too short to identify from")
@@ -162,6 +169,17 @@ class Experiment:
         self._sos = signal.butter(4, cutoff_hz, fs=rate_hz, output="sos")
         n = len(self.t)
         self._keep = slice(int(trim_s * rate_hz), n - int(trim_s * rate_hz), max(1, int(round(rate_hz / decimate_to_hz))))
+        bad = np.zeros(n, bool)
+        self.gaps = 0
+        for stamps in (record.t, record.t_tau, record.t_th):
+            if stamps is not None:
+                i = np.clip(np.searchsorted(stamps, self.t), 1, len(stamps) - 1)
+                wide = stamps[i] - stamps[i - 1] > max_gap
+                bad |= wide
+                self.gaps += int(np.count_nonzero(np.diff(stamps) > max_gap))
+        bad = np.convolve(bad, np.ones(2 * int(margin_s * rate_hz) + 1), mode="same") > 0
+        self.left_out = float(np.count_nonzero(bad[self._keep]) * self._keep.step * self.h)
+        self._valid = ~bad[self._keep]
         q, dq, ddq = self._kinematics(record.t, record.q)
         self.link = self._filter(regressor(q, dq, ddq, v_eps, lumped=True).reshape(2, n, -1), axis=1)
         self.drive = None
@@ -183,7 +201,7 @@ class Experiment:
     def equations(self, shift: float = 0.0) -> Equations:
         r = self.record
         tau = self._filter(_interp(self.t + shift, r.t if r.t_tau is None else r.t_tau, np.asarray(r.tau, float)))
-        return Equations(self.t[self._keep], tau, self.link, self.drive)
+        return Equations(self.t[self._keep], tau, self.link, self.drive).part(self._valid)
 
 
 def _wls(a: np.ndarray, y: np.ndarray, joints: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -259,7 +277,8 @@ def identify(record: Record, assumed: ArmModel | None = None, cutoff_hz: float =
     link = Estimate(LUMPED if lumped else RIGID, x, err)
     model, taken = _model(link, drive, assumed)
     return Identification(model, link, drive, taken, condition(fit.regressor(lumped)), rmse.tolist(), share.tolist(),
-                          shift, {"t": held.t - held.t[0], "measured": held.tau, "predicted": predicted}, len(fit.t))
+                          shift, {"t": held.t - held.t[0], "measured": held.tau, "predicted": predicted}, len(fit.t),
+                          experiment.gaps, experiment.left_out)
 
 
 def _model(link: Estimate, drive, assumed: ArmModel) -> tuple[ArmModel, dict]:
@@ -304,6 +323,8 @@ def report(r: Identification) -> str:
     held = ", ".join(f"{x:.4g} N m ({100 * f:.1f} %)" for x, f in zip(r.validation_rmse, r.validation_share))
     lines.append(f"held-out torque RMSE: {held} (joint 1, 2; share of the held-out torque's RMS)")
     lines.append(f"torque taken {1e3 * r.shift:+.2f} ms from its stamps; {r.samples} samples fitted")
+    if r.gaps:
+        lines.append(f"{r.gaps} gaps of over 5 ms in the recording: {r.left_out:.1f} s of the run left out around them")
     if r.assumed:
         lines.append("no motor angles recorded: taken from the assumed model, not identified: "
                      + ", ".join(f"{k} = {v}" for k, v in r.assumed.items()))

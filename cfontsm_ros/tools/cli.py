@@ -156,7 +156,8 @@ def _identify(args) -> int:
             os.environ["CFONTSM_DOMAIN_ID"] = str(args.domain_id)
         with stop_on_signals():
             s = identify.excite(args.excite, args.record, bounds, torque, args.duration, args.period, args.harmonics,
-                                args.seed, args.params, args.plant_param, args.feedback, args.state_timeout)
+                                args.seed, args.params, args.plant_param, args.feedback, args.state_timeout,
+                                args.priority)
         if s["ok"]:
             print(f"recorded {s['bag']}; next: cfontsm identify {shlex.quote(s['bag'])} --out my_arm.yaml")
         return 0 if s["ok"] else 1
@@ -260,6 +261,9 @@ def main(argv=None) -> int:
     i.add_argument("--feedback", choices=["link", "motor"], default="link",
                    help="with --excite mit|cia402: what the emulated drives' encoders see")
     i.add_argument("--state-timeout", type=float, default=0.05, help="s, as cfontsm demo's (default 0.05)")
+    i.add_argument("--priority", type=int, default=0, choices=range(100), metavar="0-99",
+                   help="with --excite: SCHED_FIFO priority of the controller's and the plant's loops (their"
+                        " thread_priority and middleware_priority; the recorder a tenth of it); 0: normal")
     i.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",
                    help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     i.set_defaults(func=_identify)

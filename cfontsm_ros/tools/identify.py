@@ -41,11 +41,13 @@ TOPICS = ["joint_states", "motor_states", "motor_torque_cmd", "controller/refere
 
 def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duration: float = 60.0, period: float = 10.0,
            harmonics: int = 10, seed: int = 0, controller_params=(), plant_params=(), feedback: str = "link",
-           state_timeout: float = 0.05) -> dict:
+           state_timeout: float = 0.05, priority: int = 0) -> dict:
     """Run the experiment on ``target`` (``sim``: sim_plant; ``mit`` / ``cia402``: emulated_arm
     with ``feedback``; ``arm``: the bridge already running) for ``duration`` s and record it in
     the new bag directory ``record``, the excitation's scenario file in it as ``excitation.yaml``.
     ``plant_params``: ``name:=value`` for sim_plant or emulated_arm (e.g. ``plant_file:=...``).
+    ``priority``: SCHED_FIFO ``thread_priority`` and ``middleware_priority`` of the controller and
+    the plant it starts (the recorder at a tenth of it, so it keeps up), 0: normal scheduling.
     Returns a summary (``ok``, ``failures``, ``bag``, the design's figures)."""
     if target not in TARGETS:
         raise ValueError(f"--excite {target!r}: one of {list(TARGETS)}")
@@ -63,6 +65,8 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     ros_env()
     cfg = config_dir()
     names, procs = [], []
+    loop = [f"thread_priority:={priority}", f"middleware_priority:={priority}"] if priority else []
+    plant_params = [*loop, *plant_params]
     if target == "sim":
         names.append("sim_plant")
         procs.append(start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}", *plant_params]))
@@ -74,12 +78,14 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     kind = "tdc_pd"
     ctrl = [f"reference.file:={exc_file}", f"state_timeout:={state_timeout}",
             f"trajectory.max_velocity:={max(bounds.velocity)}", f"trajectory.max_acceleration:={max(bounds.acceleration)}",
-            f"velocity_limit:={max(bounds.velocity)}", f"{kind}.torque_limit:={[float(x) for x in torque_limit]}"]
+            f"velocity_limit:={max(bounds.velocity)}", f"{kind}.torque_limit:={[float(x) for x in torque_limit]}", *loop]
     names.insert(0, "controller")
     procs.insert(0, start_node("controller", [cfg / "controller.yaml", cfg / "identification.yaml", *controller_params],
                                ctrl))
     names.append("recorder")
-    procs.append(start_node("recorder", extra=[f"path:={record}", f"topics:=[{','.join(TOPICS)}]"]))
+    low = [f"thread_priority:={max(1, priority // 10)}", f"middleware_priority:={max(1, priority // 10)}"]
+    procs.append(start_node("recorder", extra=[f"path:={record}", f"topics:=[{','.join(TOPICS)}]",
+                                               *(low if priority else [])]))
     rec, diag = None, {}
     status = PLANT_STATUS["sim" if target == "sim" else "can"]
     try:
