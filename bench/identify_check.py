@@ -15,13 +15,14 @@ truth with the issue's bounds: base parameters within 10 %, friction within 20 %
 
 Gains: ``cfontsm`` tuned (``offline.tune.tune``, the same budget and seed) on the ``nominal``
 scenario with the identified model as its ``plant.model``, and on it with the true one; both
-run on the true arm; the ratio of their mean RMSE must be at most 1.2. Prints the figures and
-exits 1 if a bound is missed.
+run on the true arm; the ratio of their mean RMSE must be at most 1.2 (the tuning at nice 15).
+Prints the figures and exits 1 if a bound is missed.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 import time
@@ -76,8 +77,10 @@ def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: 
     bag = out / f"experiment_{stack}"
     code = cli(["identify", "--excite", stack, "--record", str(bag), "--duration", str(duration), "--seed", str(seed),
                 "--state-timeout", "0.1", "--priority", str(priority), "--plant-param", f"plant_file:={truth_file}"])
+    if code != 0 and not (bag / "metadata.yaml").is_file():
+        sys.exit(f"the experiment on {stack} failed (exit {code}) and recorded nothing")
     if code != 0:
-        sys.exit(f"the experiment on {stack} failed (exit {code})")
+        print(f"the experiment on {stack} ended early (exit {code}): fitting what it recorded", flush=True)
     return bag
 
 
@@ -143,6 +146,7 @@ def main() -> int:
         ok &= not miss
         print(f"{name:<10} {tv:>10.5g} {fv:>11.5g} {100 * err:>7.2f}% {'' if bound is None else f'{100 * bound:.0f}%':>6}"
               f"{'  MISSED' if miss else ''}")
+    os.nice(15)  # the tuning is minutes of offline computation on a shared computer
     t1 = time.perf_counter()
     on_model, g_model = tuned_rmse(r.model, true, args.budget, args.seed)
     on_true, g_true = tuned_rmse(true, true, args.budget, args.seed)

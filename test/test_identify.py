@@ -15,7 +15,8 @@ from cfontsm_ros.offline.sim import simulate
 from cfontsm_ros.plant import CableParameters, TwoLinkArm
 
 BOUNDS = Bounds(lower=(-2.4, -1.2), upper=(-0.7, 1.2), velocity=(2.5, 3.0), acceleration=(15.0, 20.0))
-SOFT_TDC = {"mbar": [0.03, 0.008], "kp": [400.0, 400.0], "kd": [40.0, 40.0]}  # config/identification.yaml's
+SOFT_TDC = {"mbar": [0.015, 0.004], "kp": [400.0, 400.0], "kd": [40.0, 40.0], "tde_cutoff_hz": [20.0, 20.0]}
+# (config/identification.yaml's)
 RES = np.deg2rad(0.009)
 
 

@@ -36,7 +36,8 @@ from .observer import PLANT_STATUS, Observer, enable_nodes
 from .processes import check_alive, drive_timeout_ms, ros_env, start_node, stop_node
 
 TARGETS = ("sim", "mit", "cia402", "arm")
-TOPICS = ["joint_states", "motor_states", "motor_torque_cmd", "controller/reference", "diagnostics"]
+# what the fit reads (the reference bounds the run), and no more: a recorder that falls behind drops messages
+TOPICS = ["joint_states", "motor_states", "controller/reference", "diagnostics"]
 
 
 def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duration: float = 60.0, period: float = 10.0,
@@ -123,6 +124,8 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     failures += [f"{name} exited with {code}" for name, code in codes.items() if code != 0]
     for line in failures:
         print(f"FAILED: {line}", file=sys.stderr)
+    if failures and record.is_dir():
+        print(f"{record} holds the run up to there: cfontsm identify {record} fits what it has", file=sys.stderr)
     return dict(ok=not failures, failures=failures, bag=str(record), condition=exc.condition, peaks=exc.peaks,
                 exit_codes=codes)
 
