@@ -155,8 +155,8 @@ class Experiment:
     later than its stamps say."""
 
     def __init__(self, record: Record, v_eps: float, cutoff_hz: float = 5.0, prefilter_hz: float = 40.0,
-                 rate_hz: float = 1000.0, decimate_to_hz: float = 50.0, trim_s: float = 1.0, max_gap: float = 0.005,
-                 margin_s: float = 0.5):
+                 rate_hz: float = 1000.0, decimate_to_hz: float = 50.0, trim_s: float = 1.0, max_gap: float = 0.02,
+                 margin_s: float = 0.3):
         t0, t1 = float(record.t[0]), float(record.t[-1])
         if t1 - t0 < 4 * trim_s + 2.0:
             raise ValueError(f"the run is {t1 - t0:.2f} s long: too short to identify from")
@@ -324,7 +324,7 @@ def report(r: Identification) -> str:
     lines.append(f"held-out torque RMSE: {held} (joint 1, 2; share of the held-out torque's RMS)")
     lines.append(f"torque taken {1e3 * r.shift:+.2f} ms from its stamps; {r.samples} samples fitted")
     if r.gaps:
-        lines.append(f"{r.gaps} gaps of over 5 ms in the recording: {r.left_out:.1f} s of the run left out around them")
+        lines.append(f"{r.gaps} gaps of over 20 ms in the recording: {r.left_out:.1f} s of the run left out around them")
     if r.assumed:
         lines.append("no motor angles recorded: taken from the assumed model, not identified: "
                      + ", ".join(f"{k} = {v}" for k, v in r.assumed.items()))
