@@ -16,7 +16,9 @@ truth with the issue's bounds: base parameters within 10 %, friction within 20 %
 Gains: ``cfontsm`` tuned (``offline.tune.tune``, the same budget and seed) on the ``nominal``
 scenario with the identified model as its ``plant.model``, and on it with the true one; both
 run on the true arm; the ratio of their mean RMSE must be at most 1.2 (the tuning at nice 15).
-Prints the figures and exits 1 if a bound is missed.
+Where the cable was assumed (link angles only), also gains tuned for the worst of the identified
+model with its cables 0.5, 1 and 1.5 times as stiff as assumed. Prints the figures and exits 1
+if a bound is missed.
 """
 
 from __future__ import annotations
@@ -106,16 +108,18 @@ def compare_parameters(found: ArmModel, true: ArmModel, lumped: bool) -> list:
     return [(n, tv, fv, (fv - tv) / tv, b) for n, tv, fv, b in rows]
 
 
-def tuned_rmse(model: ArmModel, true: ArmModel, budget: int, seed: int) -> tuple[float, dict]:
-    """cfontsm tuned on nominal with ``model`` as its arm, run on nominal with the true arm:
-    the mean RMSE (rad) there, and the gains."""
-    def on(m: ArmModel) -> Scenario:
+def tuned_rmse(model: ArmModel, true: ArmModel, budget: int, seed: int, stiffness=(1.0,)) -> float:
+    """cfontsm tuned on nominal with ``model`` as its arm (for the worst of its cables times each
+    of ``stiffness``), run on nominal with the true arm: the mean RMSE (rad) there."""
+    def on(m: ArmModel, scale: float = 1.0) -> Scenario:
         sc = Scenario.load("nominal")
-        sc.plant = {**{k: v for k, v in sc.plant.items() if k in ("torque_limit", "actuator")}, "model": m.to_mapping(12)}
+        sc.name = f"nominal_ks{scale:g}"
+        sc.plant = {**{k: v for k, v in sc.plant.items() if k in ("torque_limit", "actuator")}, "model": m.to_mapping(12),
+                    "stiffness_scale": scale}
         sc.check()
         return sc
-    gains = tune("cfontsm", [on(model)], budget, seed)["gains"]
-    return float(np.mean(run_one(on(true), "cfontsm", gains=gains)[1]["rmse"])), gains
+    gains = tune("cfontsm", [on(model, k) for k in stiffness], budget, seed)["gains"]
+    return float(np.mean(run_one(on(true), "cfontsm", gains=gains)[1]["rmse"]))
 
 
 def main() -> int:
@@ -148,13 +152,18 @@ def main() -> int:
               f"{'  MISSED' if miss else ''}")
     os.nice(15)  # the tuning is minutes of offline computation on a shared computer
     t1 = time.perf_counter()
-    on_model, g_model = tuned_rmse(r.model, true, args.budget, args.seed)
-    on_true, g_true = tuned_rmse(true, true, args.budget, args.seed)
-    ratio = on_model / on_true
-    ok &= ratio <= 1.2
-    print(f"\ncfontsm tuned ({args.budget} evaluations, seed {args.seed}, {time.perf_counter() - t1:.0f} s) on the "
-          f"identified model: mean RMSE on the true arm {1e3 * on_model:.4f} mrad; tuned on the true arm: "
-          f"{1e3 * on_true:.4f} mrad; ratio {ratio:.3f} (bound 1.2){'' if ratio <= 1.2 else '  MISSED'}")
+    on_true = tuned_rmse(true, true, args.budget, args.seed)
+    runs = [("the identified model", (1.0,))]
+    if r.drive is None:  # the cable was assumed: also gains for the worst of it half and 1.5x as stiff
+        runs.append(("the identified model, cables 0.5, 1 and 1.5x the assumed", (0.5, 1.0, 1.5)))
+    print(f"\ncfontsm tuned ({args.budget} evaluations, seed {args.seed}) on the true arm: mean RMSE there "
+          f"{1e3 * on_true:.4f} mrad")
+    for what, stiffness in runs:
+        ratio = tuned_rmse(r.model, true, args.budget, args.seed, stiffness) / on_true
+        if len(stiffness) == 1:  # the issue's check; the other row says what tuning for the unknown cable does
+            ok &= ratio <= 1.2
+        print(f"tuned on {what}: ratio of mean RMSE on the true arm {ratio:.3f} (bound 1.2)"
+              f"{'' if ratio <= 1.2 else '  MISSED'} ({time.perf_counter() - t1:.0f} s so far)", flush=True)
     print("ok" if ok else "FAILED")
     return 0 if ok else 1
 

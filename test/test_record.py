@@ -215,7 +215,7 @@ def test_node_record_parameter_under_a_namespace_and_a_new_name(tmp_path):
     for node, bag in bags.items():
         with Reader(bag) as r:
             counts[node] = {c.topic: c.msgcount for c in r.connections}
-    assert set(counts["sim_plant"]) == {"/arm/joint_states", "/arm/motor_torque_cmd", "/diagnostics"}
+    assert set(counts["sim_plant"]) == {"/arm/joint_states", "/arm/motor_states", "/arm/motor_torque_cmd", "/diagnostics"}
     assert set(counts["controller"]) == {"/arm/joint_states", "/arm/motor_torque_cmd", "/arm/ctrl/reference",
                                          "/arm/ctrl/state", "/diagnostics"}
     for c in counts.values():

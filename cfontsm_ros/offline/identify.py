@@ -20,9 +20,9 @@ both ends and decimated. The run's first ``fit_fraction`` is fitted, the rest he
   ``p1 = (p1 + J1) - J1``, ``Fv = (Fv + Dm) - Dm``.
 
 Both are weighted least squares (scipy): each joint's equations weighted by the inverse of its
-residual's standard deviation in an unweighted first pass. Standard errors are
-``sigma (A^T A)^-1`` of the weighted problem, which takes the residuals as white: they are
-lower bounds (the decimation after the filter keeps neighbouring residuals apart). The
+residual's standard deviation in an unweighted first pass. Standard errors are the square
+roots of the diagonal of ``sigma^2 (A^T A)^-1`` of the weighted problem, which takes the
+residuals as white: they are lower bounds (the decimation after the filter keeps neighbouring residuals apart). The
 torque's timing relative to the positions differs by source (a plant publishes the torque of
 the period that ended at the sample, a drive the one it starts), so the fit tries shifts of
 the torque by up to ``max_shift`` s and keeps the one with the smallest residual.
