@@ -6,10 +6,11 @@ The drive and cable side, ``J ddth + Dm dth + tau_s = tau_m`` with
 ``tau_s = Ks (th - q) + Ds (dth - dq)``, is linear in ``J, Dm, Ks, Ds`` per joint.
 
 A :class:`Record` (stamps, link angles ``q``, the torque applied ``tau``, and where the drives
-measure it the motor angle ``th`` at the joint) is resampled to an even grid, low-passed with
-a zero-phase Butterworth filter (``filtfilt``: the same filter on every signal, the torque
-included, so nothing lags anything), differentiated twice by central differences, trimmed at
-both ends and decimated. The run's first ``fit_fraction`` is fitted, the rest held out:
+measure it the motor angle ``th`` at the joint) becomes the fit's equations in
+:class:`Experiment`: resampled to an even grid, differentiated, the regressor's columns and
+the torque low-passed alike by a zero-phase Butterworth filter (``filtfilt``: nothing lags
+anything), trimmed, decimated, gaps in the recording left out. The run's first
+``fit_fraction`` is fitted, the rest held out:
 
 - with motor angles, each joint's drive equation gives ``J, Dm, Ks, Ds``; then the cable torque
   ``tau_s = tau_m - J ddth - Dm dth`` gives the link parameters;
@@ -22,10 +23,11 @@ both ends and decimated. The run's first ``fit_fraction`` is fitted, the rest he
 Both are weighted least squares (scipy): each joint's equations weighted by the inverse of its
 residual's standard deviation in an unweighted first pass. Standard errors are the square
 roots of the diagonal of ``sigma^2 (A^T A)^-1`` of the weighted problem, which takes the
-residuals as white: they are lower bounds (the decimation after the filter keeps neighbouring residuals apart). The
-torque's timing relative to the positions differs by source (a plant publishes the torque of
-the period that ended at the sample, a drive the one it starts), so the fit tries shifts of
-the torque by up to ``max_shift`` s and keeps the one with the smallest residual.
+residuals as white: they are lower bounds (the decimation after the filter keeps neighbouring
+residuals apart). The torque's timing relative to the positions differs by source (a plant
+publishes the torque of the period that ended at the sample, a drive the one it starts), so
+the fit tries shifts of the torque by up to ``max_shift`` s and keeps the one with the
+smallest residual.
 """
 
 from __future__ import annotations

@@ -113,7 +113,6 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
         rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
         diag = dict(rec.diagnostics.get("controller: loop", {}))
     finally:  # the controller first: its last commands are zero torque
-
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
         if rec is not None:
             rec.close()
