@@ -15,18 +15,22 @@ import yaml
 
 from ..config import controller_gains, find_config, load_parameters
 from ..control import CONTROLLERS, Controller, make_controller
+from ..control.link_estimate import LinkEstimator
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
-from ..plant import Actuator, CableDrivenArm, Disturbance, Encoder, reference_arm
+from ..plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm, changed
+from . import arm_model
+from .sim import MotorFeedback
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
 # the keys each section may have (a misspelt one would be ignored, its default used unseen)
 _SECTION_KEYS = {
-    "plant": {"payload", "stiffness_scale", "friction_scale", "damping_scale", "inertia_scale", "torque_limit",
-              "actuator"},
+    "plant": {"model", "payload", "stiffness_scale", "friction_scale", "damping_scale", "inertia_scale",
+              "torque_limit", "actuator"},
     "plant.actuator": {"mode", "delay_steps", "lag_s"},
+    "plant.model": arm_model.KEYS,
     "disturbance": {"sinusoids", "steps"},
-    "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed"},
+    "sensors": {"encoder_resolution_deg", "noise_std_deg", "seed", "feedback", "estimate_cutoff_hz", "tde_torque"},
     "initial": {"q"},
     "reference": {"type", "offset", "components", "waypoints", "move_s", "dwell_s", "file"},
     "controllers": set(CONTROLLERS),
@@ -52,6 +56,26 @@ def _numbers(value, key: str) -> np.ndarray:
         return np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{key} must be a number or a list of numbers, got {value!r}") from None
+
+
+def plant_arm(plant: dict) -> tuple:
+    """``(arm, cable)`` of a scenario's ``plant:`` section: its ``model:`` (absolute parameters,
+    :mod:`.arm_model`), else our reference arm, with ``payload`` and the ``*_scale`` keys applied
+    on top of either (a payload on a model needs its ``link_lengths``; the stiffness, friction and
+    damping scales may be one per joint)."""
+    if plant.get("model") is not None:
+        m = arm_model.ArmModel.from_mapping(plant["model"])
+        arm, cable = m.arm, m.cable
+    else:
+        arm, cable = TwoLinkArm(), CableParameters()
+    values = {"payload": _float(plant.get("payload", 0.0), "plant.payload"),
+              "inertia_scale": _float(plant.get("inertia_scale", 1.0), "plant.inertia_scale"),
+              **{k: _numbers(plant.get(k, 1.0), f"plant.{k}") for k in ("stiffness_scale", "friction_scale",
+                                                                        "damping_scale")}}
+    try:
+        return changed(arm, cable, **values)
+    except ValueError as exc:  # a payload on a model without link lengths
+        raise ValueError(f"plant.payload = {values['payload']:g} kg: {exc} (plant.model.link_lengths)") from None
 
 
 def _whole(value, key: str) -> int:
@@ -87,8 +111,8 @@ class Scenario:
         name = path.stem if doc.get("name") is None else doc["name"]
         where = _where(path, name)
         plant = doc.get("plant") or {}
-        sections = {"": doc, **{k: doc.get(k) for k in _SECTION_KEYS if k != "plant.actuator"},
-                    "plant.actuator": plant.get("actuator") if isinstance(plant, dict) else None}
+        sections = {"": doc, **{k: doc.get(k) if "." not in k else
+                                (plant.get(k.split(".")[1]) if isinstance(plant, dict) else None) for k in _SECTION_KEYS}}
         for section, allowed in (("", _KEYS), *_SECTION_KEYS.items()):
             if not isinstance(sections[section] or {}, dict):
                 raise ValueError(f"{where}: '{section}' must be a mapping of keys, got {sections[section]!r}")
@@ -123,9 +147,10 @@ class Scenario:
         if not 0 <= lo < hi <= self.duration:
             raise ValueError("metrics_window must lie in [0, duration]")
         self.make_reference()
-        self.make_plant()
         self.make_actuator()
         self.make_encoder()
+        self.make_feedback(self.make_plant())
+        _ = self.tde_effort  # a bad sensors.tde_torque raises
         self._check_controllers()
 
     def _check_controllers(self) -> None:
@@ -169,12 +194,7 @@ class Scenario:
         p = self.plant
         sections = {k: [{f: _numbers(v, f"disturbance.{k}[{i}].{f}") for f, v in item.items()}
                         for i, item in enumerate(self.disturbance.get(k) or ())] for k in ("sinusoids", "steps")}
-        dist = Disturbance(sections["sinusoids"], sections["steps"])
-        plant = reference_arm(
-            _float(p.get("payload", 0.0), "plant.payload"),
-            *(_numbers(p.get(k, 1.0), f"plant.{k}") for k in ("stiffness_scale", "friction_scale")),
-            _float(p.get("inertia_scale", 1.0), "plant.inertia_scale"), dist,
-            damping_scale=_numbers(p.get("damping_scale", 1.0), "plant.damping_scale"))
+        plant = CableDrivenArm(*plant_arm(p), Disturbance(sections["sinusoids"], sections["steps"]))
         plant.reset(self.q0)
         return plant
 
@@ -190,6 +210,28 @@ class Scenario:
                                                                    ("noise_std_deg", 0.0))}
         return Encoder(2, np.deg2rad(deg["encoder_resolution_deg"]), np.deg2rad(deg["noise_std_deg"]),
                        _whole(s.get("seed", 0), "sensors.seed"))
+
+    def make_feedback(self, plant: CableDrivenArm) -> MotorFeedback | None:
+        """``sensors.feedback: motor``: the encoders on the motors and the link angle estimated
+        (:class:`~cfontsm_ros.control.link_estimate.LinkEstimator`, knowing the plant's J, Dm, Ks,
+        Ds, cutoff ``sensors.estimate_cutoff_hz``, default 50 Hz); ``link`` (the default): None."""
+        kind = self.sensors.get("feedback", "link")
+        if kind not in ("link", "motor"):
+            raise ValueError(f"sensors.feedback must be link or motor, got {kind!r}")
+        if kind == "link":
+            return None
+        c = plant.cable
+        cutoff = _float(self.sensors.get("estimate_cutoff_hz", 50.0), "sensors.estimate_cutoff_hz")
+        return MotorFeedback(self.make_encoder(), LinkEstimator(c.J, c.Dm, c.Ks, c.Ds, cutoff))
+
+    @property
+    def tde_effort(self) -> bool:
+        """``sensors.tde_torque: effort``: the TDE takes the torque applied, as the node's
+        ``tde_torque: effort`` takes the joint state's; ``command`` (the default): its own output."""
+        kind = self.sensors.get("tde_torque", "command")
+        if kind not in ("command", "effort"):
+            raise ValueError(f"sensors.tde_torque must be command or effort, got {kind!r}")
+        return kind == "effort"
 
     def make_reference(self):
         r = dict(self.reference) or {"type": "sinusoids",

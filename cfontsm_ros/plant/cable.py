@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .arm import TwoLinkArm
+from .arm import BaseArm, TwoLinkArm
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class CableParameters:
 class CableDrivenArm:
     """The plant: ``step(tau_m, dt)`` advances it; ``q, dq, th, dth`` read the state."""
 
-    def __init__(self, arm: TwoLinkArm | None = None, cable: CableParameters | None = None,
+    def __init__(self, arm: TwoLinkArm | BaseArm | None = None, cable: CableParameters | None = None,
                  disturbance=None, substeps: int = 2):
         self.arm = arm or TwoLinkArm()
         self.cable = cable or CableParameters()
@@ -155,19 +155,25 @@ class CableDrivenArm:
         self.t += dt
 
 
+def changed(arm, cable: CableParameters, payload: float = 0.0, stiffness_scale=1.0, friction_scale=1.0,
+            inertia_scale: float = 1.0, damping_scale=1.0) -> tuple:
+    """``(arm, cable)`` changed: a payload (kg) at the tip of link 2, and scale factors on the
+    cable stiffness Ks, on friction (Fc, Fv), on damping (Dm, Ds) and on every inertia (link masses
+    and inertias, J). The stiffness, friction and damping scales may be one number or one per joint."""
+    arm = arm.scaled(inertia_scale).with_payload(payload)
+    ks, fr, dmp = (_per_joint(v) for v in (stiffness_scale, friction_scale, damping_scale))
+    cable = replace(cable, Ks=_times(ks, cable.Ks), Fc=_times(fr, cable.Fc), Fv=_times(fr, cable.Fv),
+                    Dm=_times(dmp, cable.Dm), Ds=_times(dmp, cable.Ds),
+                    J=tuple(inertia_scale * x for x in cable.J))
+    return arm, cable
+
+
 def reference_arm(payload: float = 0.0, stiffness_scale=1.0, friction_scale=1.0,
                   inertia_scale: float = 1.0, disturbance=None, substeps: int = 2,
                   damping_scale=1.0) -> CableDrivenArm:
-    """The reference arm, optionally changed: a payload (kg) at the tip of link 2, and scale
-    factors on the cable stiffness Ks, on friction (Fc, Fv), on damping (Dm, Ds) and on every
-    inertia (link masses and inertias, J). The stiffness, friction and damping scales may be
-    one number or one per joint."""
-    arm = TwoLinkArm().scaled(inertia_scale).with_payload(payload)
-    c = CableParameters()
-    ks, fr, dmp = (_per_joint(v) for v in (stiffness_scale, friction_scale, damping_scale))
-    cable = replace(c, Ks=_times(ks, c.Ks), Fc=_times(fr, c.Fc), Fv=_times(fr, c.Fv),
-                    Dm=_times(dmp, c.Dm), Ds=_times(dmp, c.Ds),
-                    J=tuple(inertia_scale * x for x in c.J))
+    """The reference arm, optionally :func:`changed`."""
+    arm, cable = changed(TwoLinkArm(), CableParameters(), payload, stiffness_scale, friction_scale, inertia_scale,
+                         damping_scale)
     return CableDrivenArm(arm, cable, disturbance, substeps)
 
 
