@@ -44,7 +44,12 @@ while time.monotonic() < end:  # commands at about 200 Hz, the calls once their 
     call()
     rclpy.spin_once(node, timeout_sec=0.005)
 end = time.monotonic() + 30
-while not (len(futures) == len(clients) and all(f.done() for f in futures.values())) and time.monotonic() < end:
+while time.monotonic() < end:  # until every call is answered; "call again" is taken at its word
+    for s, f in list(futures.items()):
+        if f.done() and f.result().message.endswith("call again"):
+            del futures[s]
+    if len(futures) == len(clients) and all(f.done() for f in futures.values()):
+        break
     call()
     rclpy.spin_once(node, timeout_sec=0.05)
 print(json.dumps({"sent": sent, **{s: [f.result().success, f.result().message] for s, f in futures.items()}}))

@@ -10,7 +10,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", ROOT / "bench" / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 # pages the README and docs/nodes.md point to that are written on other branches: empty this
 # once they are merged
-ELSEWHERE = {"docs/comparison.md", "docs/identification.md"}
+ELSEWHERE = set()
 
 
 def test_every_relative_link_leads_to_a_file():

@@ -92,16 +92,24 @@ class Observer:
         return until is None
 
     def call(self, service: str, srv_type, request, timeout: float = 30.0) -> tuple[bool, str]:
-        """Call a service whose response has success and message (SetBool, Trigger)."""
+        """Call a service whose response has success and message (SetBool, Trigger). A refusal
+        that asks to call again (the server's graph does not name a client's node yet) is
+        retried every 0.2 s within ``timeout``."""
         client = self._clients.get(service)
         if client is None:
             client = self._clients[service] = self.node.create_client(srv_type, service)
+        end = time.monotonic() + timeout
         if not client.wait_for_service(timeout_sec=timeout):
             return False, f"{service} not available"
-        fut = client.call_async(request)
-        self.spin_for(timeout, until=fut.done)
-        res = fut.result()
-        return (res.success, res.message) if res else (False, "no answer")
+        while True:
+            fut = client.call_async(request)
+            self.spin_for(max(end - time.monotonic(), 0.1), until=fut.done)
+            res = fut.result()
+            if res is None:
+                return False, "no answer"
+            if res.success or not res.message.endswith("call again") or time.monotonic() > end:
+                return res.success, res.message
+            self.spin_for(0.2)
 
     def enable(self, on: bool = True, timeout: float = 30.0, node: str = "controller") -> tuple[bool, str]:
         return self.call(f"{node}/enable", self.SetBool, self.SetBool.Request(data=on), timeout)
