@@ -37,7 +37,7 @@ setup(
                       "python-can>=4.3", "python-can-remote>=0.3", "canopen>=2.3", "rosbags>=0.10"],
     extras_require={
         "ros": ROS,
-        "test": ["pytest>=7", "hypothesis>=6", "ruff>=0.6", "catkin_pkg", "colcon-core", "colcon-ros",
+        "test": ["pytest>=7", "pytest-xdist>=3", "hypothesis>=6", "ruff>=0.6", "catkin_pkg", "colcon-core", "colcon-ros",
                  "colcon-python-setup-py"],
     },
     zip_safe=True,

@@ -110,7 +110,7 @@ def test_sim_plant_and_controller_obey_neither_foreign_commands_nor_calls(rec, n
 
 
 BRIDGE = [CFG / "hardware_mit.yaml"]
-# as the demo runs it: link-side encoders, and timeouts over a stall of this machine (not the subject)
+# as the demo runs it: link-side encoders, and timeouts over a loaded host's stalls (not the subject)
 ARM = ["feedback:=link", "drive_timeout_ms:=2000", "bridge:feedback_timeout:=1.0", "bridge:command_timeout:=0.5"]
 # The controller stays disabled beside the bridge: its (zero) commands at 1 kHz are what the
 # bridge must keep using. Enabled, its swing of the emulated arm faults on this loaded 2-core

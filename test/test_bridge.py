@@ -51,7 +51,7 @@ def rig(request):
     made = []
 
     def make(protocol, **kw):
-        kw.setdefault("feedback_timeout", 0.5)  # a stall of this machine is no fault but where timed
+        kw.setdefault("feedback_timeout", 0.5)  # a stall of a loaded host is no fault, but where timed
         made.append(Rig(protocol, **kw))
         return made[-1]
 
@@ -96,7 +96,7 @@ def test_torque_and_feedback_through_the_transmission(rig, protocol):
     tau = np.array([2.0, -1.2])    # joint side, N m
     expected_motor = np.array([1 * 2.0 / 2.0, -1 * -1.2 / 3.0])   # direction tau / ratio
     step = 36.0 / 4095 if protocol == "mit" else np.array(RATED) / 1e6
-    # until applied and reported back (usually 2-3 cycles; the emulator's thread may be late here)
+    # until applied and reported back (usually 2-3 cycles; the emulator's thread may be late)
     r.run(1.0, tau=tau, until=lambda b: np.allclose(r.emu.tau_motor, expected_motor, atol=step)
           and np.allclose(b.sample.tau, tau, atol=3 * 3 * np.max(step)))
     assert np.allclose(r.emu.tau_motor, expected_motor, atol=step)
@@ -136,7 +136,7 @@ def test_drive_silent_faults_within_the_feedback_timeout(rig, protocol):
     r.run(1.0, tau=[0.5, 0.0], until=lambda b: r.emu.silent)
     r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
     b = r.bridge
-    if "bridge cycle" not in b.cause:  # else this machine stalled the cycle first: a fault too
+    if "bridge cycle" not in b.cause:  # else the host stalled the cycle first: a fault too
         # on the first cycle past the timeout, by the bridge's own clock: the one before was not
         age = float(re.search(r"no feedback from drive \d+ \(joint\d\) for ([\d.]+) ms \(limit 50 ms\)",
                               b.cause).group(1)) * 1e-3
@@ -415,7 +415,7 @@ def test_cia402_drive_still_in_fault_after_the_reset_is_latched_and_the_other_ge
     stuck = emulator.cia402.drive_transition
     monkeypatch.setattr(emulator.cia402, "drive_transition",
                         lambda cur, cw, last: cur if cur is cia402.State.FAULT else stuck(cur, cw, last))
-    # a window of 1.5 s (under an enable timeout of 3 s): "still within it" survives a stall of this VM
+    # a window of 1.5 s (under an enable timeout of 3 s): "still within it" survives a host stall
     monkeypatch.setattr("cfontsm_ros.hardware.cia402_drives.RESET_WINDOW", 1.5)
     r = rig("cia402", faults=Faults(fault_at=0.5, fault_drive=1), enable_timeout=3.0)
     r.enable()

@@ -23,8 +23,8 @@ pytestmark = [pytest.mark.ros, pytest.mark.can]
 
 CFG = config_dir()
 PROTOCOLS = ("mit", "cia402")
-# behaviour, not timing: a websocket relay on 2 shared cores stalls frames for 200 ms at times
-# (and for over 300 ms, three CiA 402 heartbeats of 100 ms: seen as "no heartbeat for 301 ms")
+# behaviour, not timing: timeouts of 1 s and heartbeats of 500 ms, over the stalls of a websocket
+# relay on a loaded 2-core host (a few hundred ms: more than three CiA 402 heartbeats of 100 ms)
 SLACK = ["bridge:feedback_timeout:=1.0", "bridge:command_timeout:=1.0", "cia402.heartbeat_ms:=500"]
 DRIVE_SLACK = ["drive_timeout_ms:=2000"]  # the drives' own watchdog on the master
 COMMANDER = ["bridge:commanders:=[/cfontsm_demo]"]  # this module's observer commands the bridge
@@ -39,8 +39,13 @@ def rec():
     r.node.create_subscription(JointState, "drive_emulator/plant_state", lambda m: r.plant.append(m), 10)
     r.cmd_pub = r.node.create_publisher(JointState, "motor_torque_cmd", 10)
     r.Trigger = Trigger
+    PUBLISHERS.append(r.cmd_pub)
     yield r
+    PUBLISHERS.remove(r.cmd_pub)
     r.close()
+
+
+PUBLISHERS = []  # command publishers alive in this process, which an in-process bridge must see
 
 
 @pytest.fixture
@@ -172,8 +177,8 @@ def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     finally:
         rec.node.destroy_publisher(intruder)
     rec.spin_for(1.0)                                   # the graph forgets the second publisher
-    for _ in range(3):  # a websocket stall can fault it again on feedback or heartbeat (seen
-        ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())  # once: 301 ms
+    for _ in range(3):  # a relay stall can fault it again on feedback or heartbeat: try again
+        ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
         assert ok, msg                                   # without one): not this row's subject
         assert rec.enable(True, node="bridge")[0]
         d = bus_diag(rec, tau=[0.5, 0.0])
@@ -238,7 +243,7 @@ class InProcess:
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
         self._thread.start()
-        # timeouts over a stall of this machine (150 ms seen): no test here is about them; the
+        # timeouts over the stalls of a loaded host (a few hundred ms): no test here is about them; the
         # module's observer publishes commands in this domain, and is allowed to
         params = {"protocol": protocol, "can.interface": "virtual", "can.channel": channel, "drive_timeout_ms": 2000,
                   "torque_limit": [2.0, 2.0], "feedback_timeout": 0.5, "command_timeout": 0.5,
@@ -249,10 +254,13 @@ class InProcess:
     def start(self):
         from cfontsm_ros.nodes.bridge import BridgeNode
         self.node = BridgeNode(context=self.ctx, parameter_overrides=self.overrides)
-        # the node is never spun: check the graph until it names the publishers in this domain
-        # (the module's observer), so no test here begins while commands are dropped for that
-        end = time.monotonic() + 10.0
-        while self.node.commanders.issue and time.monotonic() < end:
+        # the node is never spun: check the graph until it has discovered and named the command
+        # publishers of this process (the module's observer), so no test here begins while
+        # commands are dropped for that (discovery on a loaded host takes a second or more)
+        topic = self.node._sub_cmd.topic_name
+        end = time.monotonic() + 30.0
+        while time.monotonic() < end and (self.node.commanders.issue or self.node.count_publishers(topic) < sum(
+                p.topic_name == topic for p in PUBLISHERS)):
             time.sleep(0.05)
             self.node._check_commanders()
         return self.node

@@ -27,7 +27,7 @@ class Commands:
 @pytest.fixture
 def controller():
     """``controller(*overrides)``: a ControllerNode on controller.yaml and ``name:=value``
-    overrides, state_timeout 1 s (a stall of this machine is no fault here)."""
+    overrides, state_timeout 1 s (a stall of a loaded host is no fault here)."""
     import rclpy
 
     from cfontsm_ros.nodes.controller import ControllerNode

@@ -8,9 +8,6 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", ROOT / "bench" / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-# pages the README and docs/nodes.md point to that are written on other branches: empty this
-# once they are merged
-ELSEWHERE = set()
 
 
 def test_every_relative_link_leads_to_a_file():
@@ -20,7 +17,7 @@ def test_every_relative_link_leads_to_a_file():
             if re.match(r"[a-z]+:", target):
                 continue  # a URL
             path = (page.parent / target).resolve()
-            if not path.exists() and path.relative_to(ROOT).as_posix() not in ELSEWHERE:
+            if not path.exists():
                 bad.append(f"{page.relative_to(ROOT)}: {target}")
     assert not bad, bad
 

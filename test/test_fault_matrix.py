@@ -16,7 +16,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
 
 def test_plant_stopped_100_ms_then_continued(rec, nodes):
-    plant, _ = start_loop(rec, nodes, state_timeout=0.08)  # under the stop, over a stall (65 ms seen)
+    plant, _ = start_loop(rec, nodes, state_timeout=0.08)  # under the 100 ms stop, over a loaded host's usual stall
     rec.spin_for(1.0)
     os.kill(plant.pid, signal.SIGSTOP)
     time.sleep(0.1)
@@ -202,8 +202,9 @@ STALL_SLACK = ["drive_timeout_ms:=2000", "bridge:feedback_timeout:=1.0", "cia402
 ], ids=["drop", "malformed", "silent", "fault_at"])  # the README's fault matrix names them so
 def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
     """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled. Its timeouts
-    are over a stall of this machine (150 ms seen), which would fault a row expecting "running"
-    and come before a row's own cause; the silent drive still faults, a second later."""
+    are over the stalls of a loaded 2-core host (up to a few hundred ms), which would fault a row
+    expecting "running" and come before a row's own cause; the silent drive still faults, a
+    second later."""
     nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")

@@ -162,7 +162,9 @@ def test_the_experiment_on_sim_plant_identifies_the_arm_it_runs(tmp_path):
 def _bag_of(run, path, motor_feedback: bool):
     """An experiment's bag from an offline run, as the recorder writes one: joint_states (link
     angles and the torque applied; with ``motor_feedback`` the motor angles, as a bridge's
-    estimate would be), motor_states, controller/reference and a bridge's diagnostics."""
+    estimate would be), motor_states, controller/reference and a bridge's diagnostics; at 250 Hz,
+    every 4th step (a recorder that keeps up with a 1 kHz stack records more; the reading and
+    the fit do not depend on the rate)."""
     from cfontsm_ros.records.bag_writer import TYPESTORE, BagWriter
     T = TYPESTORE.types
     js, arr = "sensor_msgs/msg/JointState", "diagnostic_msgs/msg/DiagnosticArray"
@@ -178,7 +180,7 @@ def _bag_of(run, path, motor_feedback: bool):
 
     t0 = 1_800_000_000.0
     q, th = np.round(run.q / RES) * RES, np.round(run.th / RES) * RES
-    for k in range(len(run.t)):
+    for k in range(0, len(run.t), 4):
         t, ns = t0 + run.t[k], int((t0 + run.t[k]) * 1e9)
         bag.write("/joint_states", ns, state(t, th[k] if motor_feedback else q[k], run.tau_m[k]))
         bag.write("/motor_states", ns, state(t, th[k], run.tau_m[k]))
@@ -207,6 +209,6 @@ def test_an_experiments_bag_is_read_as_what_was_measured(tmp_path, offline_run):
     assert r.assumed == {} and r.model.cable.Ks == pytest.approx(truth.cable.Ks, rel=0.1)
     record, feedback = read_experiment(_bag_of(run, tmp_path / "motor", True))
     assert feedback == "estimated" and record.th is None
-    np.testing.assert_allclose(record.q[-1], np.round(run.th[-1] / RES) * RES)
+    np.testing.assert_allclose(record.q[-1], np.round(run.th[(len(run.t) - 1) // 4 * 4] / RES) * RES)
     lumped = identify(record)
     assert lumped.link.names == LUMPED and lumped.link["p4"] == pytest.approx(truth.arm.p4, rel=0.1)

@@ -61,7 +61,7 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     os.kill(plant.pid, signal.SIGCONT)
     rec.spin_for(1.0)
     assert diag(rec)["mode"] == "fault"  # stays in fault until enabled again
-    # what follows is the recovery, not the 50 ms: a stall of this machine must not fault it
+    # what follows is the recovery, not the 50 ms: a stall of a loaded host must not fault it
     assert set_params(rec, {"state_timeout": 0.5})[0][0].successful
     enable(rec)
     rec.spin_for(1.0)
@@ -275,7 +275,7 @@ def test_joint_trajectory_is_followed(rec, nodes):
             rec.spin_for(0.1)
         rec.spin_for(2.0)
         ref = rec.decode()["reference"][-1][2]
-        if not np.allclose(ref, goal, atol=1e-9):  # failed once in CI: say what the controller said
+        if not np.allclose(ref, goal, atol=1e-9):  # say what the controller said, not only the numbers
             stop_node(ctrl)
             pytest.fail(f"reference {ref}, not {goal}; diagnostics {rec.diagnostics.get('controller: loop')}; "
                         f"controller log: {ctrl.stdout.read()[-3000:]}")
@@ -315,7 +315,7 @@ def test_bad_joint_trajectories_are_rejected_and_the_reference_goes_on(rec, node
         assert np.isfinite(ref).all() and np.isfinite(cmds).all()
         # still the smooth built-in reference (under 1.1 rad/s; the fast one would be 23 rad/s),
         # by stamps over 10 samples: the recorder may miss samples, and a tick preempted between
-        # its two clock reads puts its stamp a period off (one CI run read 2.35 rad/s sample to sample)
+        # its two clock reads puts its stamp a period off (a sample-to-sample speed is not robust)
         speed = np.abs(ref[10:] - ref[:-10]).max(axis=1) / (stamps[10:] - stamps[:-10])
         assert speed.max() < 2.0, speed.max()
     finally:
@@ -386,7 +386,7 @@ def test_thread_and_middleware_priority_run_under_sched_fifo(rec, nodes):
     allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
                               "os.sched_param(20))"], capture_output=True).returncode == 0
     nodes("sim_plant", [CFG / "sim_plant.yaml"], rate_args())
-    # 0.5 s: about the priorities, not stalls (CI once stalled sim_plant, at normal priority, 73 ms)
+    # 0.5 s: about the priorities, not stalls (a loaded host stalls a normal-priority node for tens of ms)
     ctrl = nodes("controller", [CFG / "controller.yaml"],
                  ["state_timeout:=0.5", "thread_priority:=20", "middleware_priority:=10", *rate_args()])
     clear(rec)

@@ -5,9 +5,9 @@ the law ran, no node crashed, memory was read, and a fault, if one came, was rep
 cause and recovered from (the script clears it and enables again; the last window's tracking
 shows the loop ran again). Whether a fault comes is the hour-long benchmark's figure, not this
 test's: with the 0.5 s allowance a stale input is not a fault, but a stall of a few tens of ms
-on this shared machine still delays the loop past what the gains tolerate (about 5 ms, see
-``bench/delay_margin.py``), and the bridge's velocity guard may then cut torque (CI saw
-"joint1 velocity -6.032 rad/s over its limit 6" once in 8 s on the CAN stack)."""
+on a shared host still delays the loop past what the gains tolerate (about 5 ms, see
+``bench/delay_margin.py``), and the bridge's velocity guard may then cut torque (a joint a
+little over its 6 rad/s limit)."""
 
 import json
 import subprocess
