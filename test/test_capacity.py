@@ -30,6 +30,8 @@ def test_a_loop_that_keeps_its_rate_fits_and_its_state_age_sets_the_timeout():
     ({"period_p99_ms": 2.5}, "period p99 2.50 ms, over 2 periods"),
     ({"compute_p99_us": 600.0}, "the law took 600 µs at p99, over 500 µs"),
     ({"lost": 200}, "200 of 3000 joint states did not come back"),
+    ({"extra": {"bridge_rate_hz": 930.0, "bridge_mode": "running"}}, "the bridge cycled at 930 of 1000 Hz"),
+    ({"extra": {"bridge_mode": "fault (...)"}}, "the bridge cycled at 0 of 1000 Hz"),
 ])
 def test_each_rule_names_what_did_not_fit(kw, why):
     v = judge(probe(**kw))
@@ -75,10 +77,12 @@ def test_the_band_gains_track_the_nominal_arm_at_their_rate(rate):
 def test_cfontsm_check_measures_and_judges_this_computer(tmp_path):
     out = tmp_path / "check.json"
     p = subprocess.run([sys.executable, "-m", "cfontsm_ros.tools.cli", "check", "--seconds", "1", "--rate", "250",
-                        "--json", str(out)], capture_output=True, text=True, timeout=120)
+                        "--can", "cia402", "--json", str(out)], capture_output=True, text=True, timeout=120)
     assert p.returncode in (0, 1), p.stderr
     r = json.loads(out.read_text())
     first = r["probes"][0]["probe"]
     assert first["rate_hz"] == 250.0 and 100 < first["achieved_hz"] < 260, first
     assert first["sent"] > 100 and first["rtt_p50_ms"] > 0 and first["compute_p50_us"] > 0, first
+    bridge = first["extra"]  # cycled in the second process, against emulated CiA 402 drives
+    assert 100 < bridge["bridge_rate_hz"] < 260 and bridge["bridge_cycle_p50_us"] > 0, bridge
     assert (p.returncode == 0) == r["fits"] and ("verdict: the configuration fits" in p.stdout) == r["fits"]

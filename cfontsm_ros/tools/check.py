@@ -5,9 +5,10 @@ A stand-in for the stack runs at the configured ``rate_hz``: this process runs a
 tick does, and publishes a JointState that a second process sends straight back. It measures
 the timer's rate and period, the law's compute per tick and the round trip, then judges them
 (:mod:`cfontsm_ros.runtime.capacity`): whether the rate and ``state_timeout`` fit, and if not,
-the highest rate that does and the timeouts to give the nodes. With ``--can``, also the
-bridge's cycle against emulated drives on a virtual bus (as ``emulated_arm`` runs it). Exits 0
-when the configuration fits, 1 when it does not.
+the highest rate that does and the timeouts to give the nodes. With ``--can``, the second
+process also cycles a bridge at that rate against emulated drives on a virtual bus, as
+``emulated_arm`` runs them beside the controller, and its cycle is judged too. Exits 0 when
+the configuration fits, 1 when it does not.
 """
 
 from __future__ import annotations
@@ -30,8 +31,9 @@ from .processes import ros_env
 PING, PONG = "cfontsm_check/ping", "cfontsm_check/pong"
 
 
-def _echo() -> None:
-    """The second process: every ping back as a pong, until stdin closes."""
+def _echo(protocol: str = "", rate_hz: float = 1000.0) -> None:
+    """The second process: every ping back as a pong, until stdin closes; with ``protocol``,
+    a bridge cycling against emulated drives of it beside (its figures, a JSON line, at the end)."""
     import rclpy
     from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
@@ -47,15 +49,23 @@ def _echo() -> None:
     ex.add_node(node)
     done = threading.Event()
     threading.Thread(target=lambda: (sys.stdin.read(), done.set()), daemon=True).start()
+    bridge = {}
+    if protocol:
+        cycling = threading.Thread(target=lambda: bridge.update(_cycle_bridge(rate_hz, protocol, done)), daemon=True)
+        cycling.start()
     print("ready", flush=True)
     while not done.is_set():
         ex.spin_once(timeout_sec=0.1)
     node.destroy_node()
     rclpy.try_shutdown()
+    if protocol:
+        cycling.join(10.0)
+        print(json.dumps(bridge), flush=True)
 
 
-def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float = 1.0) -> Probe:
-    """Run the stand-in at ``rate_hz`` for ``seconds`` (after ``settle`` s of discovery)."""
+def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float = 1.0, can: str = "") -> Probe:
+    """Run the stand-in at ``rate_hz`` for ``seconds`` (after ``settle`` s of discovery); with
+    ``can`` (mit, cia402), a bridge of that protocol cycling in the second process."""
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
@@ -64,7 +74,7 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
     from ..nodes.common import STEADY, STREAM_PUB, STREAM_SUB, make_executor
 
     env = ros_env()
-    echo = subprocess.Popen([sys.executable, "-m", "cfontsm_ros.tools.check", "--echo"], env=env,
+    echo = subprocess.Popen([sys.executable, "-m", "cfontsm_ros.tools.check", "--echo", can, str(rate_hz)], env=env,
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     ctx = Context()
     rclpy.init(context=ctx)
@@ -120,6 +130,7 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
     finally:
         rclpy.try_shutdown(context=ctx)
         echo.stdin.close()
+        bridge = json.loads(echo.stdout.readline() or "{}") if can else {}
         try:
             echo.wait(10)
         except subprocess.TimeoutExpired:
@@ -133,38 +144,41 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
     return Probe(rate_hz, float(1.0 / period.mean()), float(np.percentile(period, 99) * ms),
                  float(period.max() * ms), float(np.percentile(compute, 50) * us),
                  float(np.percentile(compute, 99) * us), float(np.percentile(rtt, 50) * ms),
-                 float(np.percentile(rtt, 99) * ms), float(rtt.max() * ms), len(sent) - len(rtt), len(sent))
+                 float(np.percentile(rtt, 99) * ms), float(rtt.max() * ms), len(sent) - len(rtt), len(sent),
+                 bridge)
 
 
-def probe_bridge(rate_hz: float, seconds: float, protocol: str) -> dict:
-    """The bridge's cycle against emulated drives of ``protocol`` in this process (the emulator
-    in a thread, as in ``emulated_arm``), paced at ``rate_hz``: cycle time and gap (ms)."""
+def _cycle_bridge(rate_hz: float, protocol: str, done: threading.Event, start_up: float = 0.5) -> dict:
+    """A bridge's cycle against emulated drives of ``protocol`` (the emulator in a thread, as
+    in ``emulated_arm``), paced at ``rate_hz`` until ``done``; after ``start_up`` s its rate,
+    cycle time and longest gap (Hz, µs, ms)."""
     from ..emulation.loopback import VirtualArm
 
     arm = VirtualArm(protocol, rate_hz=rate_hz, feedback_timeout=1.0, enable_timeout=5.0)
     zero = np.zeros(2)
     try:
-        period, gaps, cost = 1.0 / rate_hz, [], []
+        period, starts, cost = 1.0 / rate_hz, [], []
         pc = time.perf_counter
-        end, nxt, last = pc() + seconds + 0.5, pc(), None
-        while pc() < end:
+        begin = nxt = pc()
+        while not done.is_set():
             nxt += period
             time.sleep(max(0.0, nxt - pc()))
             a = pc()
             arm.bridge.cycle(time.monotonic(), zero)  # running, zero torque: every check, no motion
             if arm.bridge.mode.value == "disabled" and np.isfinite(arm.bridge.sample.stamp):
                 arm.bridge.enable(True, time.monotonic())
-            if end - a < seconds:  # after half a second of start-up
+            if a - begin > start_up:
                 cost.append(pc() - a)
-                if last is not None:
-                    gaps.append(a - last)
-                last = a
+                starts.append(a)
         mode = arm.bridge.mode.value + (f" ({arm.bridge.cause})" if arm.bridge.cause else "")
     finally:
         arm.close()
-    return {"bridge_cycle_p50_us": float(np.percentile(cost, 50) * 1e6),
+    if len(starts) < 10:
+        return {"bridge_mode": mode}
+    gaps = np.diff(starts)
+    return {"bridge_rate_hz": float(1.0 / gaps.mean()), "bridge_cycle_p50_us": float(np.percentile(cost, 50) * 1e6),
             "bridge_cycle_p99_us": float(np.percentile(cost, 99) * 1e6),
-            "bridge_gap_max_ms": float(np.max(gaps) * 1e3), "bridge_mode": mode}
+            "bridge_gap_max_ms": float(gaps.max() * 1e3), "bridge_mode": mode}
 
 
 def check(rate_hz: float, state_timeout: float, kind: str, seconds: float = 3.0, can: str = "") -> dict:
@@ -173,9 +187,7 @@ def check(rate_hz: float, state_timeout: float, kind: str, seconds: float = 3.0,
            "probes": []}
     recommended = None
     for rate in candidate_rates(rate_hz):
-        p = probe(rate, seconds, kind)
-        if can:
-            p.extra = probe_bridge(rate, min(seconds, 2.0), can)
+        p = probe(rate, seconds, kind, can=can)
         v = judge(p)
         out["probes"].append({"probe": p.__dict__, "fits": v.rate_fits, "why": v.why,
                               "oldest_state_s": v.oldest_state_s, "recommended_timeout_s": v.recommended_timeout_s})
@@ -206,8 +218,9 @@ def report(result: dict) -> str:
                   f"{p['rtt_max_ms']:.1f} ms, {p['lost']} of {p['sent']} not back"]
         if p["extra"]:
             e = p["extra"]
-            lines.append(f"    bridge cycle p50 / p99 {e['bridge_cycle_p50_us']:.0f} / {e['bridge_cycle_p99_us']:.0f} µs, "
-                         f"longest gap {e['bridge_gap_max_ms']:.1f} ms, running at zero torque: ended {e['bridge_mode']}")
+            lines.append(f"    bridge (second process) {e.get('bridge_rate_hz', 0):.1f} Hz, cycle p50 / p99 "
+                         f"{e.get('bridge_cycle_p50_us', 0):.0f} / {e.get('bridge_cycle_p99_us', 0):.0f} µs, longest gap "
+                         f"{e.get('bridge_gap_max_ms', 0):.1f} ms, at zero torque: ended {e['bridge_mode']}")
         lines.append(f"    {'fits' if entry['fits'] else 'does not fit: ' + '; '.join(entry['why'])}; a joint state "
                      f"is up to {entry['oldest_state_s'] * 1e3:.1f} ms old at a tick here")
     first = result["probes"][0]
@@ -247,5 +260,5 @@ def run(args) -> int:
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] == ["--echo"]:
-        _echo()
+    if sys.argv[1:2] == ["--echo"]:
+        _echo(sys.argv[2], float(sys.argv[3]))
