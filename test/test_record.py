@@ -80,6 +80,21 @@ def test_plot_of_a_bag_recorded_under_a_namespace(tmp_path, capsys):
     assert {f.name for f in (tmp_path / "plots").iterdir()} == {"tracking.png", "errors.png", "torques.png"}
 
 
+def test_plot_of_an_experiments_bag_without_commands(tmp_path, capsys):
+    """An identification experiment records joint_states and the reference, not the commands:
+    ``cfontsm plot`` draws the tracking, and the torque plot is empty."""
+    from cfontsm_ros.tools.cli import main
+    topics = ("/joint_states", "/controller/reference")
+    bag = BagWriter(tmp_path / "experiment", {t: "sensor_msgs/msg/JointState" for t in topics})
+    for i in range(20):
+        for t in topics:
+            bag.write(t, i * 1_000_000, cdr_joint_state(i, 2))
+    bag.close()
+    assert main(["plot", str(tmp_path / "experiment"), "--out", str(tmp_path / "plots")]) == 0
+    assert "over 20 reference samples" in capsys.readouterr().out
+    assert {f.name for f in (tmp_path / "plots").iterdir()} == {"tracking.png", "errors.png", "torques.png"}
+
+
 @pytest.mark.parametrize("topics,error", [
     (("/arm/joint_states", "/leg/joint_states"), ("{path}: holds joint_states under 2 names ['/arm/joint_states',"
                                                   " '/leg/joint_states']: which to plot is ambiguous (cfontsm plot"

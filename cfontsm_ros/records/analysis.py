@@ -28,17 +28,20 @@ def analyse(data: dict, t_from: float) -> dict:
         raise RuntimeError(f"no reference after the first {t_from:g} s: the controller stopped running"
                            f" ({len(ref)} references over {t_r[-1] - t_r[0]:.2f} s)")
     t_c = np.array([c[1] for c in cmd])
-    span = t_c[-1] - t_c[0] if len(t_c) > 1 else np.nan
     t_js = np.array([r[1] for r in js])
+    n = q.shape[1]
+    if cmd:
+        tau = np.column_stack([np.interp(t_r, np.array([c[0] for c in cmd]), np.array([c[2][i] for c in cmd]))
+                               for i in range(n)])
+    else:  # a record without commands (an identification experiment's): no torque to show
+        tau = np.full((len(t_r), n), np.nan)
     return {
         "rmse": np.sqrt(np.mean(e**2, axis=0)).tolist(),
         "max_abs_error": np.max(np.abs(e), axis=0).tolist(),
-        "command_rate_hz": float((len(t_c) - 1) / span),
+        "command_rate_hz": float((len(t_c) - 1) / (t_c[-1] - t_c[0])) if len(t_c) > 1 else 0.0,
         "joint_state_rate_hz": float((len(t_js) - 1) / (t_js[-1] - t_js[0])),
         "samples": int(sel.sum()),
-        "t": (t_r - t_r[0]).tolist(), "q_d": q_d.tolist(), "q": q_at.tolist(),
-        "tau": np.column_stack([np.interp(t_r, np.array([c[0] for c in cmd]), np.array([c[2][i] for c in cmd]))
-                                for i in range(q.shape[1])]).tolist(),
+        "t": (t_r - t_r[0]).tolist(), "q_d": q_d.tolist(), "q": q_at.tolist(), "tau": tau.tolist(),
     }
 
 
