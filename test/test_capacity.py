@@ -31,7 +31,9 @@ def test_a_loop_that_keeps_its_rate_fits_and_its_state_age_sets_the_timeout():
     ({"compute_p99_us": 600.0}, "the law took 600 µs at p99, over 500 µs"),
     ({"lost": 200}, "200 of 3000 joint states did not come back"),
     ({"extra": {"bridge_rate_hz": 930.0, "bridge_mode": "running"}}, "the bridge cycled at 930 of 1000 Hz"),
-    ({"extra": {"bridge_mode": "fault (...)"}}, "the bridge cycled at 0 of 1000 Hz"),
+    ({"extra": {"bridge_mode": "no report"}}, "the bridge cycled at 0 of 1000 Hz"),
+    ({"extra": {"bridge_rate_hz": 999.0, "bridge_mode": "fault (no feedback from drive 1)"}},
+     "the bridge ended fault (no feedback from drive 1), not running"),
 ])
 def test_each_rule_names_what_did_not_fit(kw, why):
     v = judge(probe(**kw))

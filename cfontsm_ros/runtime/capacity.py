@@ -10,7 +10,7 @@ and sending a JointState to a second process that sends it back. The rules:
   messages' and the other nodes'), and at most :data:`MAX_LOST_SHARE` of the joint states
   fail to come back (superseded before the second process read them: it ran a period late);
   with a bridge cycling in the second process (``--can``), it too reaches
-  :data:`MIN_RATE_SHARE` of the rate;
+  :data:`MIN_RATE_SHARE` of the rate and ends running (no fault);
 - **state timeout**: a joint state is at most ``rtt_max / 2 + period_max + period`` old when a
   tick takes it (one way to the controller, the plant's period, the timer's worst lateness);
   the timeout must be longer than that, and twice that (at least five periods, rounded up to
@@ -81,6 +81,8 @@ def judge(p: Probe) -> Verdict:
         bridge = p.extra.get("bridge_rate_hz", 0.0)
         if bridge < MIN_RATE_SHARE * p.rate_hz:
             why.append(f"the bridge cycled at {bridge:.0f} of {p.rate_hz:g} Hz (needs {MIN_RATE_SHARE:.0%})")
+        if p.extra.get("bridge_mode") != "running":
+            why.append(f"the bridge ended {p.extra.get('bridge_mode')}, not running")
     oldest = 0.5 * p.rtt_max_ms * 1e-3 + p.period_max_ms * 1e-3 + p.period_s
     recommended = max(5.0 * p.period_s, 2.0 * oldest)
     return Verdict(not why, why, oldest, math.ceil(recommended / 0.005 - 1e-9) * 0.005)

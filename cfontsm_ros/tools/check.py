@@ -130,7 +130,7 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
     finally:
         rclpy.try_shutdown(context=ctx)
         echo.stdin.close()
-        bridge = json.loads(echo.stdout.readline() or "{}") if can else {}
+        bridge = (json.loads(echo.stdout.readline() or "{}") or {"bridge_mode": "no report"}) if can else {}
         try:
             echo.wait(10)
         except subprocess.TimeoutExpired:
