@@ -20,12 +20,12 @@ from cfontsm_ros.tools.processes import ros_env
 _SHELL_DOMAIN = os.environ.setdefault("CFONTSM_SHELL_DOMAIN_ID", os.environ.get("ROS_DOMAIN_ID", ""))
 ros_env()
 # Under pytest-xdist (-n 2) each worker has a domain of its own, so one worker's nodes never
-# show in the other's graph: worker N moves 37 N domains on (within 1..101, never the shell's).
+# show in the other's graph: worker N moves 37 N domains on (within 1..100, never the shell's).
 _WORKER = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0")[2:])
 if _WORKER:
     _base = int(os.environ["CFONTSM_DOMAIN_ID"])
     os.environ["CFONTSM_DOMAIN_ID"] = next(
-        str(d) for d in ((_base - 1 + step) % 101 + 1 for step in range(37 * _WORKER, 37 * _WORKER + 101))
+        str(d) for d in ((_base - 1 + step) % 100 + 1 for step in range(37 * _WORKER, 37 * _WORKER + 100))
         if str(d) != _SHELL_DOMAIN)
     ros_env()
 

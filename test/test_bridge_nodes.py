@@ -179,7 +179,7 @@ def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     rec.spin_for(1.0)                                   # the graph forgets the second publisher
     for _ in range(3):  # a relay stall can fault it again on feedback or heartbeat: try again
         ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
-        assert ok, msg                                   # without one): not this row's subject
+        assert ok, msg
         assert rec.enable(True, node="bridge")[0]
         d = bus_diag(rec, tau=[0.5, 0.0])
         if d["mode"] == "running" or not any(k in d["cause"] for k in ("no feedback", "no heartbeat")):
@@ -258,9 +258,12 @@ class InProcess:
         # publishers of this process (the module's observer), so no test here begins while
         # commands are dropped for that (discovery on a loaded host takes a second or more)
         topic = self.node._sub_cmd.topic_name
+        expected = sum(p.topic_name == topic for p in PUBLISHERS)
         end = time.monotonic() + 30.0
-        while time.monotonic() < end and (self.node.commanders.issue or self.node.count_publishers(topic) < sum(
-                p.topic_name == topic for p in PUBLISHERS)):
+        while self.node.commanders.issue or self.node.count_publishers(topic) < expected:
+            if time.monotonic() > end:
+                pytest.fail(f"the in-process bridge's graph did not settle in 30 s: {self.node.commanders.issue or ''} "
+                            f"({self.node.count_publishers(topic)} of {expected} publishers on {topic})")
             time.sleep(0.05)
             self.node._check_commanders()
         return self.node

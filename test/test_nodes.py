@@ -341,12 +341,18 @@ def test_sim_plant_zeroes_bad_or_stale_commands(rec, nodes):
     def applied_after(cmd, age=0.0, why=""):
         """Send ``cmd`` for 0.4 s, and on until the plant's diagnostics came, which must give
         ``why`` as the command's issue (the plant saw it; a command it dropped unseen would leave
-        the last good one, which goes stale too); the torque the plant reports applied then."""
+        the last good one, which goes stale too); the torque the plant reports applied then.
+        Diagnostics that say the plant's graph does not name this node's publisher yet (its
+        commands dropped until it does: a second or more on a loaded host) do not count."""
         rec.diagnostics.pop("sim_plant: plant", None)
-        end = time.monotonic() + 5.0
-        for i in range(500):
-            if i >= 40 and "sim_plant: plant" in rec.diagnostics or time.monotonic() > end:
+        end = time.monotonic() + 10.0
+        for i in range(1000):
+            if time.monotonic() > end:
                 break
+            if i >= 40 and "sim_plant: plant" in rec.diagnostics:
+                if "does not name yet" not in rec.diagnostics["sim_plant: plant"].get("command", ""):
+                    break
+                rec.diagnostics.pop("sim_plant: plant")
             msg = JointState(**cmd)
             msg.header.stamp = (rec.node.get_clock().now() - Duration(nanoseconds=int(age * 1e9))).to_msg()
             pub.publish(msg)

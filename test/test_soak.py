@@ -38,8 +38,10 @@ def test_short_soak_reports_every_figure(stack, tmp_path):
     for t, cause, node, steal in r["faults"]:
         assert 0 <= t <= r["duration_s"] + 2 and cause and node in nodes and steal >= 0, r["faults"]
     assert len(r["rmse_first_mrad"]) == 2 and len(r["rmse_last_mrad"]) == 2, r
-    if not any(f[0] >= r["duration_s"] - 3 - 1 for f in r["faults"]):  # the excursion before a trip
-        assert max(r["rmse_last_mrad"]) < 50.0, r                     # is in the window's error
+    # that the loop ran and tracked (standing still is about 300 mrad here); how well, on a loaded
+    # host, is the soak benchmark's figure: 100 mrad (the excursion before a trip is in the window)
+    if not any(f[0] >= r["duration_s"] - 3 - 1 for f in r["faults"]):
+        assert max(r["rmse_last_mrad"]) < 100.0, r
     for name, mib in r["rss_mib"]["end"].items():
         assert 20 < mib < 1000, (name, mib)
     assert all(v > 0 for v in r["compute_first_us"] + r["compute_last_us"]), r

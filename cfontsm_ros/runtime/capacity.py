@@ -77,7 +77,7 @@ def judge(p: Probe) -> Verdict:
                    f"({COMPUTE_SHARE:.0%} of the period)")
     if p.sent and p.lost > MAX_LOST_SHARE * p.sent:
         why.append(f"{p.lost} of {p.sent} joint states did not come back")
-    if p.extra:
+    if "bridge_mode" in p.extra:  # a bridge cycled beside (--can)
         bridge = p.extra.get("bridge_rate_hz", 0.0)
         if bridge < MIN_RATE_SHARE * p.rate_hz:
             why.append(f"the bridge cycled at {bridge:.0f} of {p.rate_hz:g} Hz (needs {MIN_RATE_SHARE:.0%})")

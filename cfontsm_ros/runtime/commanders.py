@@ -23,6 +23,7 @@ import math
 import re
 
 _NODE = re.compile(r"(/[A-Za-z_][A-Za-z0-9_]*)+")
+CALL_AGAIN = "call again"  # how a refusal that may pass on a later call ends
 
 
 class AllowList:
@@ -58,7 +59,7 @@ class AllowList:
             return (f"refused: {others} have a client of {service} and are not in {self} "
                     "(which client called cannot be told, so no call is answered while one has)")
         if None in clients:
-            return f"refused: a client of {service} belongs to a node the graph does not name yet; call again"
+            return f"refused: a client of {service} belongs to a node the graph does not name yet; {CALL_AGAIN}"
         if not clients:
             return f"refused: no client of {service} in the graph, so the caller is unknown"
         return ""

@@ -31,7 +31,7 @@ from .processes import ros_env
 PING, PONG = "cfontsm_check/ping", "cfontsm_check/pong"
 
 
-def _echo(protocol: str = "", rate_hz: float = 1000.0) -> None:
+def _echo(protocol: str, rate_hz: float) -> None:
     """The second process: every ping back as a pong, until stdin closes; with ``protocol``,
     a bridge cycling against emulated drives of it beside (its figures, a JSON line, at the end)."""
     import rclpy
@@ -129,13 +129,12 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=ctx)
-        echo.stdin.close()
-        bridge = (json.loads(echo.stdout.readline() or "{}") or {"bridge_mode": "no report"}) if can else {}
         try:
-            echo.wait(10)
+            out, _ = echo.communicate(timeout=15)  # closes its stdin: it stops
         except subprocess.TimeoutExpired:
             echo.kill()
-            echo.wait()
+            out, _ = echo.communicate()
+    bridge = _bridge_report(out) if can else {}
     period = np.diff(np.array(ticks))
     rtt = np.array([back[k] - s for k, s in sent.items() if k in back])
     if len(period) < 10 or len(rtt) < 10:
@@ -146,6 +145,17 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
                  float(np.percentile(compute, 99) * us), float(np.percentile(rtt, 50) * ms),
                  float(np.percentile(rtt, 99) * ms), float(rtt.max() * ms), len(sent) - len(rtt), len(sent),
                  bridge)
+
+
+def _bridge_report(out: str) -> dict:
+    """The bridge's figures, the second process's last line; ``bridge_mode`` says if there were none."""
+    lines = out.strip().splitlines()
+    try:
+        report = json.loads(lines[-1]) if lines else {}
+    except ValueError:
+        report = {}
+    return report if isinstance(report, dict) and "bridge_mode" in report else \
+        {"bridge_mode": "no report from the second process"}
 
 
 def _cycle_bridge(rate_hz: float, protocol: str, done: threading.Event, start_up: float = 0.5) -> dict:
@@ -162,7 +172,11 @@ def _cycle_bridge(rate_hz: float, protocol: str, done: threading.Event, start_up
         begin = nxt = pc()
         while not done.is_set():
             nxt += period
-            time.sleep(max(0.0, nxt - pc()))
+            delay = nxt - pc()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                nxt = pc()  # late: the next cycle a period from now, no catch-up (as the node's timer)
             a = pc()
             arm.bridge.cycle(time.monotonic(), zero)  # running, zero torque: every check, no motion
             if arm.bridge.mode.value == "disabled" and np.isfinite(arm.bridge.sample.stamp):

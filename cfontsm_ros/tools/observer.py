@@ -7,6 +7,8 @@ import contextlib
 import signal
 import time
 
+from ..runtime.commanders import CALL_AGAIN
+
 _STOP: list = []  # signals seen under stop_on_signals()
 
 
@@ -101,14 +103,17 @@ class Observer:
         end = time.monotonic() + timeout
         if not client.wait_for_service(timeout_sec=timeout):
             return False, f"{service} not available"
+        last = "no answer"
         while True:
             fut = client.call_async(request)
             self.spin_for(max(end - time.monotonic(), 0.1), until=fut.done)
             res = fut.result()
             if res is None:
-                return False, "no answer"
-            if res.success or not res.message.endswith("call again") or time.monotonic() > end:
+                client.remove_pending_request(fut)
+                return False, last
+            if res.success or not res.message.endswith(CALL_AGAIN) or time.monotonic() > end:
                 return res.success, res.message
+            last = res.message
             self.spin_for(0.2)
 
     def enable(self, on: bool = True, timeout: float = 30.0, node: str = "controller") -> tuple[bool, str]:
