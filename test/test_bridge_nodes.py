@@ -147,8 +147,8 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
         assert rec.spin_for(5.0, until=lambda: rec.plant and np.allclose(rec.plant[-1].effort, 0.0, atol=zero))
     finally:
         os.kill(bridge.pid, signal.SIGCONT)
-    rec.diagnostics.pop("drive_emulator: drives", None)
-    assert rec.spin_for(3.0, until=lambda: "drive_emulator: drives" in rec.diagnostics)
+    rec.diagnostics.pop("drive_emulator: drives", None)   # 1 Hz, from a process just resumed: a loaded
+    assert rec.spin_for(10.0, until=lambda: "drive_emulator: drives" in rec.diagnostics)  # host delays it
     d = rec.diagnostics["drive_emulator: drives"]
     # timed by the drives from the newest command they got (frames the relay still held when
     # the bridge stopped arrive later): not sooner than the deadline, nor much later

@@ -93,7 +93,10 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
     """MIT drives measuring the motors: the bridge's joint state is the estimate, its motor angle
     what the drives measured; against the emulator's plant the estimated deflection th - q_hat is
     the cable's (compared, not the angles: the plant's state is read when the cycle ends, the
-    sample is older, and the arm moves meanwhile)."""
+    sample is older, and the arm moves meanwhile). Joint 1's torque holds a deflection of a few
+    mrad; joint 2's swings at 12 rad/s, where the link moves little for the deflection it
+    makes, so that sample's age (the emulator's thread may be late on a loaded host) stays
+    small beside it."""
     from cfontsm_ros.emulation.loopback import VirtualArm
 
     arm = VirtualArm("mit", feedback="motor", feedback_timeout=0.5, estimator=_estimator())
@@ -108,7 +111,7 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
         t0 = time.monotonic()
         while time.monotonic() - t0 < 2.0:
             t = time.monotonic() - t0
-            s = b.cycle(time.monotonic(), np.array([2.0 + 0.5 * math.sin(2 * t), 0.6 * math.sin(3 * t)]))
+            s = b.cycle(time.monotonic(), np.array([2.0 + 0.5 * math.sin(2 * t), 1.2 * math.sin(12 * t)]))
             if t > 1.0 and all(arm.drives.enabled()):
                 true = arm.emulator.plant.th - arm.emulator.plant.q
                 raw.append(true)
