@@ -116,7 +116,9 @@ def test_plot_of_a_bag_without_one_run_to_plot_is_one_error_line(tmp_path, capsy
 def test_demo_record_holds_what_the_nodes_published(tmp_path):
     from cfontsm_ros.records.bag_reader import read_bag
     from cfontsm_ros.tools.demo import demo
-    s = demo(duration=3.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json",
+    # 5 s: the recorder may start a second or more after the controller on a loaded host, and the
+    # record must still hold over 2 s of commands
+    s = demo(duration=5.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json",
              rate_hz=stack_rate())
     assert s["exit_codes"]["recorder"] == 0
     with Reader(tmp_path / "demo_bag") as r:
