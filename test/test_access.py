@@ -156,7 +156,8 @@ def test_a_foreign_commander_alone_faults_the_bridge_naming_it(rec, nodes):
     """The case the two-commanders check cannot see: one foreign publisher while the
     controller is down, the bridge enabled."""
     _bridge_enabled(rec, nodes, controller=False)
-    fuzz(rec, [], seconds=2.0)
+    # 6 s: its commands count once the bridge's graph names it (a second or more on a loaded host)
+    fuzz(rec, [], seconds=6.0)
     assert_no_foreign_torque(rec)
     bus = diag(rec, "bridge: bus")
     assert bus["mode"] == "fault" and bus["cause"].startswith("11 commands on /motor_torque_cmd while foreign "
