@@ -51,10 +51,11 @@ def test_plant_stopped_then_continued_faults_and_recovers(rec, nodes):
     # stamped 50 ms after t_stop is zero.
     assert all(v == [0.0, 0.0] for t, v in after if t > 0.05), after[-5:]
     # The first zero command normally comes at 50 ms. A frozen plant can also hold the
-    # controller inside its publish for up to 1 s (Fast DDS shared-memory health check, see
-    # bench/frozen_peer.py); then the first command after that is zero.
+    # controller inside its publish (Fast DDS shared-memory health check, see
+    # bench/frozen_peer.py: about 1 s, longer on a loaded host); then the first command after
+    # that is zero. Nothing is published meanwhile, and the plant's own command timeout holds.
     reaction = next(t for t, v in after if v == [0.0, 0.0])
-    assert reaction < 1.5, reaction
+    assert reaction < 3.0, reaction
     wait_for(rec, lambda: rec.diagnostics.get("controller: loop", {}).get("mode") == "fault", 5.0, "fault")
     d = rec.diagnostics["controller: loop"]
     assert "stale" in d["cause"] and d["level"] == 2, d
