@@ -142,9 +142,14 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
     assert np.abs(rec.plant[-1].effort).min() > 0.5, rec.plant[-1].effort
     zero = 0.006    # MIT's nearest code to zero, times the ratio
     os.kill(bridge.pid, signal.SIGSTOP)
+    stopped = time.monotonic()
     try:
         rec.plant.clear()
-        assert rec.spin_for(5.0, until=lambda: rec.plant and np.allclose(rec.plant[-1].effort, 0.0, atol=zero))
+        # held past the drives' deadline and up to the latest watchdog time the check below allows:
+        # if this process was itself late in stopping the bridge, the bridge may have zeroed a stale
+        # command first, and the torque is then zero before any watchdog runs
+        assert rec.spin_for(5.0, until=lambda: rec.plant and np.allclose(rec.plant[-1].effort, 0.0, atol=zero)
+                            and time.monotonic() - stopped > 1.5)
     finally:
         os.kill(bridge.pid, signal.SIGCONT)
     rec.diagnostics.pop("drive_emulator: drives", None)   # 1 Hz, from a process just resumed: a loaded
