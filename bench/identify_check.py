@@ -1,7 +1,8 @@
 """Benchmark: identification recovers an arm it was not told about, and gains tuned on the
 identified model do on that arm about as well as gains tuned on the arm itself.
 
-    python bench/identify_check.py --stack sim [--duration 60] [--budget 60] [--seed 1] [--out DIR] [--priority 50]
+    python bench/identify_check.py --stack sim [--feedback both] [--duration 60] [--budget 60] [--seed 1] [--out DIR]
+                                   [--priority 50]
 
 The arm: ours with link 1's mass and inertia +30 %, link 2's mass and inertia -30 %, the
 motors' inertia and damping +20 % / -20 %, Coulomb friction +30 % / -30 %, viscous friction
@@ -10,8 +11,10 @@ experiment (``cfontsm identify --excite``) runs: ``offline`` (the offline simula
 ``sim`` (sim_plant with the arm as its ``plant_file``: link and motor encoders), ``mit`` or
 ``cia402`` (emulated_arm with it: the drives report link angles only, so ``J1``, ``Dm``, ``Ks``,
 ``Ds`` are assumed, our arm's, and the identifiable combinations ``p1 + J1`` and ``Fv + Dm`` are
-what is checked). Then ``cfontsm identify BAG``, and a table of every parameter against the
-truth with the issue's bounds: base parameters within 10 %, friction within 20 %.
+what is checked; with ``--feedback both``, cia402 drives that read a link encoder beside the
+motor's, so the whole drive and cable part is identified, as on ``sim``). Then ``cfontsm
+identify BAG``, and a table of every parameter against the truth with the issue's bounds: base
+parameters within 10 %, friction within 20 %.
 
 Gains: ``cfontsm`` tuned (``offline.tune.tune``, the same budget and seed) on the ``nominal``
 scenario with the identified model as its ``plant.model``, and on it with the true one; both
@@ -70,7 +73,8 @@ def offline_experiment(true: ArmModel, duration: float, seed: int) -> Record:
     return Record(run.t, np.round(run.q / res) * res, run.tau_m, np.round(run.th / res) * res)
 
 
-def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: Path, priority: int) -> Path:
+def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: Path, priority: int,
+                   feedback: str = "link") -> Path:
     """``cfontsm identify --excite STACK`` with the arm as the plant's ``plant_file``; the bag."""
     from cfontsm_ros.tools.cli import main as cli
 
@@ -78,7 +82,8 @@ def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: 
     truth_file.write_text(yaml.safe_dump({"name": "truth", "plant": {"model": true.to_mapping(12)}}))
     bag = out / f"experiment_{stack}"
     code = cli(["identify", "--excite", stack, "--record", str(bag), "--duration", str(duration), "--seed", str(seed),
-                "--state-timeout", "0.1", "--priority", str(priority), "--plant-param", f"plant_file:={truth_file}"])
+                "--state-timeout", "0.1", "--priority", str(priority), "--plant-param", f"plant_file:={truth_file}",
+                "--feedback", feedback])
     if code != 0 and not (bag / "metadata.yaml").is_file():
         sys.exit(f"the experiment on {stack} failed (exit {code}) and recorded nothing")
     if code != 0:
@@ -125,6 +130,9 @@ def tuned_rmse(model: ArmModel, true: ArmModel, budget: int, seed: int, stiffnes
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--stack", choices=["offline", "sim", "mit", "cia402"], default="offline")
+    p.add_argument("--feedback", choices=["link", "both"], default="link",
+                   help="mit, cia402: what the emulated drives' encoders see (both: cia402, a link encoder beside"
+                        " the motor's)")
     p.add_argument("--duration", type=float, default=60.0, help="s of excitation (default 60)")
     p.add_argument("--budget", type=int, default=60, help="tuning evaluations per gain set (default 60)")
     p.add_argument("--seed", type=int, default=1)
@@ -140,7 +148,8 @@ def main() -> int:
         r = identify(offline_experiment(true, args.duration, args.seed))
     else:
         from cfontsm_ros.tools.identify import fit
-        r = fit(ros_experiment(args.stack, true, args.duration, args.seed, out, args.priority), out / "identified.yaml")
+        r = fit(ros_experiment(args.stack, true, args.duration, args.seed, out, args.priority, args.feedback),
+                out / "identified.yaml")
     print(report(r))
     print(f"\nexperiment and fit: {time.perf_counter() - t0:.0f} s; the arm against the truth ({args.stack}):")
     print(f"{'parameter':<10} {'true':>10} {'identified':>11} {'error':>8} {'bound':>6}")

@@ -498,6 +498,46 @@ def test_cia402_losing_tpdo1_alone_is_no_feedback(rig):
     assert r.emu._state == [cia402.State.SWITCH_ON_DISABLED] * 2 and not r.emu.tau_motor.any()
 
 
+def test_cia402_link_encoder_beside_the_motors_gives_both_angles(rig):
+    """feedback both: TPDO3 mapped with 0x60E4:01; the sample's angle is the link encoder's (the
+    plant's q, counted against joint 2 as configured), th the motor's through the transmission,
+    the cable's deflection between them; the link's velocity follows the plant's."""
+    r = rig("cia402", feedback="both")
+    for node in r.emu.nodes:
+        assert [node.sdo[0x1A02][k].raw for k in range(1, node.sdo[0x1A02][0].raw + 1)] == [0x60E40120]
+    r.enable()
+    seen, true = [], []
+    t0 = time.monotonic()
+    while (t := time.monotonic() - t0) < 1.0:   # a 2 Hz swing: the samples' age (a few ms) moves it little
+        swing = math.sin(4 * math.pi * t)
+        s = r.bridge.cycle(time.monotonic(), np.array([0.5 + 1.0 * swing, -0.4 * swing]))
+        seen.append(np.r_[s.q, s.dq, s.th - s.q])
+        true.append(np.r_[r.emu.plant.q, r.emu.plant.dq, r.emu.plant.th - r.emu.plant.q])
+        time.sleep(0.0008)
+    assert r.bridge.mode is Mode.RUNNING, r.bridge.cause
+    seen, true = np.array(seen[200:]), np.array(true[200:])
+    rms = lambda x: np.sqrt(np.mean(np.square(x), axis=0))  # noqa: E731
+    assert np.all(rms(seen[:, :2] - true[:, :2]) < 0.01)                            # rad
+    assert np.all(rms(true[:, 2:4]) > 0.2) and np.all(rms(seen[:, 2:4] - true[:, 2:4]) < 0.2 * rms(true[:, 2:4]))
+    link_count = 2 * math.pi / np.array([2 ** 19, 2 ** 18])
+    assert np.all(rms(true[:, 4:]) > 10 * link_count)                               # the cable's deflection
+    assert np.all(rms(seen[:, 4:] - true[:, 4:]) < 0.5 * rms(true[:, 4:])), (rms(seen[:, 4:]), rms(true[:, 4:]))
+
+
+def test_cia402_losing_tpdo3_alone_is_no_feedback(rig):
+    r = rig("cia402", feedback="both")
+    r.enable()
+    reply = r.emu._reply
+    r.emu._reply = lambda cob, data: None if cob == 0x380 + 3 else reply(cob, data)
+    r.run(1.0, tau=[0.5, 0.0], until=_until_fault)
+    _assert_safe(r, "no feedback from drive 3 (joint1)", answering=False)
+
+
+def test_mit_has_no_link_encoder_beside_the_motors():
+    with pytest.raises(ValueError, match="MIT"):
+        VirtualArm("mit", feedback="both")
+
+
 def test_cia402_a_fault_after_the_reset_latches_within_the_reset_window(rig, monkeypatch):
     """Reset edges go only to the drives in a 402 fault state at reset_fault. Drive 7 had a
     warning EMCY (it stayed out of fault): once running again, a fault of its (no EMCY) must

@@ -229,7 +229,7 @@ class InProcess:
     """A BridgeNode in this process (an rclpy context of its own, never spun: the test calls
     its cycle) and emulated drives in a thread, on a python-can virtual bus."""
 
-    def __init__(self, protocol, ros_args=(), **params):
+    def __init__(self, protocol, ros_args=(), emulator_feedback="motor", **params):
         import can
         import rclpy
         from rclpy.context import Context
@@ -244,7 +244,7 @@ class InProcess:
         self.emu_bus = can.Bus(interface="virtual", channel=channel)
         extra = dict(mit=dict(can_timeout=2.0), cia402=dict(rated_torque_mnm=[2000, 2000]))[protocol]
         self.emu = emulator_class(protocol)(self.emu_bus, [1, 2], Transmission([1, 1], [1.0, 1.0], [0.0, 0.0]),
-                                            reference_arm(), **extra)
+                                            reference_arm(), feedback=emulator_feedback, **extra)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.emu.run, kwargs=dict(should_stop=self._stop.is_set), daemon=True)
         self._thread.start()
@@ -566,3 +566,27 @@ def test_motor_feedback_publishes_the_estimate_and_what_was_measured(in_process)
     values = {kv.key: kv.value for kv in node._pub_diag.sent[-1].status[0].values}
     assert values["feedback"] == "motor" and "Ks [800.0, 500.0]" in values["link_estimate"], values
     assert values["deflection_mrad"] == str([round(1e3 * x, 3) for x in node.bridge.sample.th - node.bridge.sample.q])
+
+
+def test_a_link_encoder_beside_the_motors_publishes_both_as_measured(in_process):
+    """feedback: both (CiA 402 drives that read a link encoder too): joint_states carry the
+    link encoder's angle, motor_states the motor's, nothing estimated; the diagnostics give the
+    deflection measured. MIT replies carry one angle: refused, naming why."""
+    a = in_process("cia402", emulator_feedback="both", feedback="both")
+    node = a.start()
+    node._pub, node._pub_motor, node._pub_diag = Published(), Published(), Published()
+    a.enable()
+    a.run(0.5, tau=[1.5, 0.8])
+    js, ms = node._pub.sent[-1], node._pub_motor.sent[-1]
+    assert js.header.stamp == ms.header.stamp and node.bridge.estimator is None
+    np.testing.assert_array_equal(js.position, node.bridge.sample.q)                 # the link encoder's
+    np.testing.assert_array_equal(ms.position, node.bridge.sample.th)                # the motor encoder's
+    deflection, plant = np.subtract(ms.position, js.position), a.emu.plant
+    assert deflection[0] > 5e-4                                                       # mrad under 1.5 N m
+    np.testing.assert_allclose(deflection, plant.th - plant.q, atol=1e-3)
+    node._diagnostics()
+    values = {kv.key: kv.value for kv in node._pub_diag.sent[-1].status[0].values}
+    assert values["feedback"] == "both" and "link_estimate" not in values, values
+    assert values["deflection_mrad"] == str([round(1e3 * x, 3) for x in node.bridge.sample.th - node.bridge.sample.q])
+    with pytest.raises(ValueError, match="MIT replies carry one angle"):
+        in_process("mit", feedback="both").start()

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import struct
 
-from canopen.objectdictionary import ObjectDictionary, ODRecord, ODVariable
+from canopen.objectdictionary import ObjectDictionary, ODArray, ODRecord, ODVariable
 from canopen.objectdictionary import datatypes as dt
 
 from . import cia402
@@ -13,6 +13,7 @@ from . import cia402
 RPDO1 = struct.Struct("<Hh")   # controlword, target torque (per mille of rated)
 TPDO1 = struct.Struct("<Hi")   # statusword, position actual (increments)
 TPDO2 = struct.Struct("<ih")   # velocity actual (drive units), torque actual (per mille)
+TPDO3 = struct.Struct("<i")    # additional position actual 0x60E4:01 (link encoder increments), where used
 SYNC_ID = 0x080
 RPDO1_COM = 0x1400  # RPDO1 communication parameter; sub 5: event timer (deadline), ms
 EMCY_RPDO_TIMEOUT = 0x8250
@@ -55,10 +56,16 @@ def object_dictionary(node_id: int) -> ObjectDictionary:
             (cia402.TORQUE_ACTUAL, "Torque actual value", dt.INTEGER16, "ro", 0, True),
             (cia402.TORQUE_OFFSET, "Torque offset", dt.INTEGER16, "rw", 0, True)):
         od.add_object(_var(name, index, 0, data_type, access, default, pdo))
+    extra = ODArray("Additional position actual value", cia402.ADDITIONAL_POSITION_ACTUAL)
+    extra.add_member(_var("Highest sub-index", cia402.ADDITIONAL_POSITION_ACTUAL, 0, dt.UNSIGNED8, "ro", 1))
+    extra.add_member(_var("1st additional position actual value", cia402.ADDITIONAL_POSITION_ACTUAL, 1,
+                          dt.INTEGER32, "ro", 0, True))
+    od.add_object(extra)
     od.add_object(_record("Interpolation time period", cia402.INTERPOLATION_PERIOD, (
         ("Highest sub-index", dt.UNSIGNED8, 2), ("Interpolation time units", dt.UNSIGNED8, 1),
         ("Interpolation time index", dt.INTEGER8, -3))))
-    for com, mapping, cob in ((0x1400, 0x1600, 0x200), (0x1800, 0x1A00, 0x180), (0x1801, 0x1A01, 0x280)):
+    for com, mapping, cob in ((0x1400, 0x1600, 0x200), (0x1800, 0x1A00, 0x180), (0x1801, 0x1A01, 0x280),
+                              (0x1802, 0x1A02, 0x380)):
         kind = "RPDO" if com < 0x1800 else "TPDO"
         no = (com & 0xFF) + 1
         od.add_object(_record(f"{kind}{no} communication parameter", com, (

@@ -2,7 +2,8 @@
 
 Each drive answers SDOs (a ``canopen.LocalNode``), follows NMT and the 402 state machine,
 applies the target torque in operation enabled, and sends its TPDOs on every SYNC and a
-heartbeat. Its watchdog: in NMT operational, a drive faults (EMCY 0x8250, torque off) when no
+heartbeat; with ``feedback="both"`` TPDO3 too, where the master mapped it: the link angle as
+its second encoder's (0x60E4:01). Its watchdog: in NMT operational, a drive faults (EMCY 0x8250, torque off) when no
 RPDO came within RPDO1's event timer 0x1400:05, which the master writes. A fault
 (:attr:`Faults.fault_at`) is the 402 fault state with an EMCY.
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 from ..can import cia402
 from ..can.cia402 import State
-from ..can.cia402_objects import EMCY_RPDO_TIMEOUT, RPDO1, RPDO1_COM, SYNC_ID, TPDO1, TPDO2, object_dictionary
+from ..can.cia402_objects import EMCY_RPDO_TIMEOUT, RPDO1, RPDO1_COM, SYNC_ID, TPDO1, TPDO2, TPDO3, object_dictionary
 from .emulator import DriveEmulator, Faults
 
 NMT_CODE = {"OPERATIONAL": 5, "PRE-OPERATIONAL": 127, "STOPPED": 4, "INITIALISING": 0}
@@ -29,14 +30,16 @@ class Cia402Emulator(DriveEmulator):
 
     def __init__(self, bus: can.BusABC, node_ids, transmission, plant, q0=(-math.pi / 2, 0.0),
                  rate_hz: float = 1000.0, faults: Faults = Faults(), feedback: str = "motor", *,
-                 rated_torque_mnm=None, counts_per_rev=None, velocity_factor=None):
+                 rated_torque_mnm=None, counts_per_rev=None, velocity_factor=None, link_counts_per_rev=None):
         """``rated_torque_mnm``: 0x6076 per drive (mN m); ``counts_per_rev``: 0x6064 increments
-        per motor turn; ``velocity_factor``: rad/s per unit of 0x606C (default rpm)."""
+        per motor turn; ``velocity_factor``: rad/s per unit of 0x606C (default rpm);
+        ``link_counts_per_rev``: 0x60E4:01 increments per joint turn (feedback both; default 2^19)."""
         super().__init__(bus, node_ids, transmission, plant, q0, rate_hz, faults, feedback)
         n = len(self.ids)
         self.rated = list(rated_torque_mnm or [1000] * n)
         self.rad_per_count = 2 * math.pi / np.asarray(counts_per_rev or [4096] * n, float)
         self.velocity_factor = np.asarray(velocity_factor or [2 * math.pi / 60] * n, float)
+        self.rad_per_link_count = 2 * math.pi / np.asarray(link_counts_per_rev or [2 ** 19] * n, float)
         self.network = canopen.Network(bus)
         self.nodes = []
         for i, nid in enumerate(self.ids):
@@ -122,6 +125,9 @@ class Cia402Emulator(DriveEmulator):
             self._reply(0x180 + nid, TPDO1.pack(cia402.statusword(self._state[i]),
                                                 round(p / self.rad_per_count[i])))
             self._reply(0x280 + nid, TPDO2.pack(round(v / self.velocity_factor[i]), torque))
+            if self.feedback == "both" and node.sdo[0x1A02][0].raw:  # the link encoder, mapped by the master
+                q = self.plant.state[i]
+                self._reply(0x380 + nid, TPDO3.pack(round(q / self.rad_per_link_count[i])))
 
     def _periodic(self, t: float) -> None:
         for i, node in enumerate(self.nodes):

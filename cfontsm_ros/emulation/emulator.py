@@ -6,7 +6,9 @@ arm does; each protocol is a subclass (:mod:`.mit_emulator`, :mod:`.cia402_emula
 by name in :data:`EMULATORS`, as python-can finds its interfaces. With ``feedback="motor"`` the
 drives measure what a motor encoder sees, the plant's motor angle ``th`` through the
 transmission; with ``feedback="link"`` they report a joint-side encoder (as a dual-loop drive
-does), the link angle ``q`` scaled the same way, so one transmission setting serves both.
+does), the link angle ``q`` scaled the same way, so one transmission setting serves both;
+with ``feedback="both"`` (CiA 402 only) the motor encoder as with ``motor`` and a link encoder
+beside it, read by the drive on its second input.
 
 Each drive keeps its own watchdog on the master, as a drive on the arm should (see each
 protocol), so a stalled master leaves no torque held.
@@ -29,7 +31,7 @@ import numpy as np
 from ..hardware.transmission import Transmission
 from ..plant import CableDrivenArm
 
-FEEDBACK = ("motor", "link")
+FEEDBACK = ("motor", "link", "both")
 
 
 @dataclass(frozen=True)
@@ -110,7 +112,7 @@ class DriveEmulator:
 
     def motor_state(self, i: int) -> tuple[float, float]:
         """Position and velocity a drive reports (rad, rad/s, motor side)."""
-        x, at = self.plant.state, 4 if self.feedback == "motor" else 0  # th or q in the state
+        x, at = self.plant.state, 0 if self.feedback == "link" else 4  # q or th in the state
         th, dth = x[at + i], x[at + 2 + i]
         k = self.tr.direction[i] * self.tr.ratio[i]
         return k * th + self.tr.offset[i], k * dth

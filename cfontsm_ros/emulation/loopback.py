@@ -35,9 +35,10 @@ class VirtualArm:
         self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
         cfg = HardwareConfig(protocol, "virtual", self.channel, 1_000_000, ["joint1", "joint2"], list(NODE_IDS),
                              self.tr, mit.MitRanges(), 0, list(COUNTS_PER_REV), [2 * math.pi / 60] * 2, 100, "",
-                             drive_timeout_ms)
+                             drive_timeout_ms, [2 ** 19, -(2 ** 18)])
         extra = dict(mit=dict(can_timeout=drive_timeout_ms * 1e-3),
-                     cia402=dict(rated_torque_mnm=list(RATED_MNM), counts_per_rev=list(COUNTS_PER_REV)))[protocol]
+                     cia402=dict(rated_torque_mnm=list(RATED_MNM), counts_per_rev=list(COUNTS_PER_REV),
+                                 link_counts_per_rev=cfg.link_counts_per_rev))[protocol]
         self.emulator = emulator_class(protocol)(self.buses[1], NODE_IDS, self.tr, reference_arm(), rate_hz=rate_hz,
                                                  faults=faults, feedback=feedback, **extra)
         self._stop = threading.Event()
@@ -48,7 +49,7 @@ class VirtualArm:
                   position_upper=[3.0, 3.0], feedback_timeout=0.05, drive_timeout=drive_timeout_ms * 1e-3)
         kw.update(limits)
         motor_limit = abs(self.tr.torque_to_motor(kw["torque_limit"]))
-        self.drives = drives_class(protocol).from_config(self.buses[0], cfg, motor_limit, rate_hz)
+        self.drives = drives_class(protocol).from_config(self.buses[0], cfg, motor_limit, rate_hz, feedback)
         try:
             self.bridge = Bridge(self.drives, ["joint1", "joint2"], self.tr, **kw)
             self.bridge.start()

@@ -26,6 +26,8 @@ class MitEmulator(DriveEmulator):
                  ranges=None, reply_id: int = 0, can_timeout: float = 0.0):
         """``ranges``: one :class:`mit.MitRanges` per motor (default the AK80-6's); ``reply_id``:
         the arbitration id of the replies; ``can_timeout``: s, 0 = no watchdog."""
+        if feedback == "both":
+            raise ValueError("feedback both: an MIT reply carries one angle, no link encoder beside the motor's")
         super().__init__(bus, node_ids, transmission, plant, q0, rate_hz, faults, feedback)
         n = len(self.ids)
         self.ranges = list(ranges or [mit.MitRanges()] * n)

@@ -6,7 +6,8 @@ unless the bridge is running and the command is fresh. Faults latch: zero torque
 disabled, until :meth:`reset_fault` and :meth:`enable`. Where the drives' encoders see the
 motors (an ``estimator`` given), the link angle is estimated from the motor angle and torque
 (:class:`~cfontsm_ros.control.link_estimate.LinkEstimator`), and the limits are checked on what
-was measured, the motor side. Times: ``now`` is time.monotonic() (s),
+was measured, the motor side; where the drives read a link encoder too (``feedback: both``),
+the link angle is that encoder's and the motor's is kept beside it. Times: ``now`` is time.monotonic() (s),
 but command stamps are checked against the caller's system clock (the ROS clock without
 use_sim_time) and how long ago the command arrived.
 """
@@ -26,19 +27,21 @@ from .transmission import Transmission
 @dataclass
 class JointSample:
     """Newest feedback on the joint side: rad, rad/s, N m; ``stamp`` is the bus timestamp (s).
-    With an estimator, ``th`` and ``dth`` are the motor angle and velocity measured (over the
-    ratio) and ``q``, ``dq`` the link's estimated; else ``th`` and ``dth`` are None."""
+    ``th`` and ``dth``: the motor angle and velocity measured (over the ratio) where the link's
+    ``q``, ``dq`` are estimated from them (``estimated``) or read from a link encoder, else None."""
     q: np.ndarray
     dq: np.ndarray
     tau: np.ndarray
     stamp: float
     th: np.ndarray | None = None
     dth: np.ndarray | None = None
+    estimated: bool = False
 
     @property
     def measured(self) -> tuple[np.ndarray, np.ndarray]:
-        """The angles and velocities the encoders measured (rad, rad/s, joint side)."""
-        return (self.q, self.dq) if self.th is None else (self.th, self.dth)
+        """The angles and velocities the encoders measured (rad, rad/s, joint side): the link's
+        unless it was estimated from the motor's."""
+        return (self.th, self.dth) if self.estimated else (self.q, self.dq)
 
 
 class Bridge:
@@ -49,7 +52,7 @@ class Bridge:
         """Limits are joint side, one per joint: N m, rad/s, rad. ``drive_timeout``: the drives'
         own timeout on commands (s, 0: none); a cycle later than it is a fault too.
         ``clock_skew``: how far (s) a command's stamp may lie in the future of this host's clock.
-        ``estimator``: the drives measure the motor angles; ``estimator.update(stamp, th, tau, dth)``
+        ``estimator``: the drives measure the motor angles only; ``estimator.update(stamp, th, tau, dth)``
         gives the link's ``(q, dq)`` (lists, joint side) each cycle: ``stamp`` the newest
         feedback's bus time, ``tau`` the torque the drives reported the cycle before (what acted since)."""
         self.drives, self.tr = drives, transmission
@@ -89,6 +92,8 @@ class Bridge:
         self._gap = 0.0                          # s since the cycle before
         self._enabled_at = math.inf
         self.sample = JointSample(np.zeros(n), np.zeros(n), np.zeros(n), math.nan)
+        self._deflection = (np.full(n, -math.inf), np.zeros(n))  # bus time (s), th - q (rad) of the sample before
+        self._deflection_dot = np.zeros(n)
 
     def start(self) -> None:
         """Configure the drives (blocking); raises with the reason if they do not answer."""
@@ -141,8 +146,12 @@ class Bridge:
         s.dq = self.tr.velocity_to_joint(d.velocity)
         s.tau = self.tr.torque_to_joint(d.torque)
         s.stamp = d.stamp
-        if self.estimator is not None and math.isfinite(s.stamp):  # the drives measured the motors: estimate the link
+        if d.link_position is not None:  # a link encoder beside the motor's
             s.th, s.dth = s.q, s.dq
+            s.q = d.link_position.copy()
+            s.dq = s.dth - self._deflection_rate(s.th - s.q, d.link_stamp)
+        elif self.estimator is not None and math.isfinite(s.stamp):  # the drives measured the motors: estimate the link
+            s.th, s.dth, s.estimated = s.q, s.dq, True
             q, dq = self.estimator.update(s.stamp, s.th.tolist(), self._tau_before, s.dth.tolist())
             s.q, s.dq = np.array(q), np.array(dq)
             self._tau_before = s.tau.tolist()
@@ -169,6 +178,18 @@ class Bridge:
         self.last_torque = torque
         d.send(torque, enable=self.mode is Mode.RUNNING)
         return s
+
+    def _deflection_rate(self, deflection: np.ndarray, stamps: np.ndarray) -> np.ndarray:
+        """d/dt of the cable's deflection th - q (rad/s, joint side) between the drives' samples.
+        The link's velocity is the motor's, which the drive measures at the sample, less this:
+        the difference of bus times then weighs only on the small deflection, not on the link's
+        whole motion (a frame sent late by a busy host would make that look faster)."""
+        at, before = self._deflection
+        new = stamps - at > 1e-4
+        seen = new & np.isfinite(at)
+        self._deflection_dot[seen] = (deflection[seen] - before[seen]) / (stamps[seen] - at[seen])
+        at[new], before[new] = stamps[new], deflection[new]
+        return self._deflection_dot
 
     def _check(self, now: float, s: JointSample) -> str:
         d = self.drives

@@ -10,6 +10,8 @@ receive thread stops and every cycle drains the bus itself, so nothing runs behi
 - RPDO1 (0x200 + id, master to drive): controlword 0x6040 (U16), target torque 0x6071 (I16)
 - TPDO1 (0x180 + id, on every SYNC): statusword 0x6041 (U16), position actual 0x6064 (I32)
 - TPDO2 (0x280 + id, on every SYNC): velocity actual 0x606C (I32), torque actual 0x6077 (I16)
+- TPDO3 (0x380 + id, on every SYNC), with a link encoder on the drive's second input
+  (``link_counts_per_rev``): additional position actual value 0x60E4:01 (I32)
 - SYNC (0x080) once a cycle, after the RPDOs; EMCY (0x080 + id) and heartbeat (0x700 + id)
 
 The 402 state machine moves one step per cycle (:func:`cia402.next_controlword`). A drive
@@ -31,7 +33,17 @@ import numpy as np
 
 from ..can import cia402
 from ..can.cia402 import State
-from ..can.cia402_objects import EMCY_SIZE, NMT_OPERATIONAL, RPDO1, RPDO1_COM, SYNC_ID, TPDO1, TPDO2, object_dictionary
+from ..can.cia402_objects import (
+    EMCY_SIZE,
+    NMT_OPERATIONAL,
+    RPDO1,
+    RPDO1_COM,
+    SYNC_ID,
+    TPDO1,
+    TPDO2,
+    TPDO3,
+    object_dictionary,
+)
 from .drives import Drives
 
 # s a drive gets to leave fault after reset_faults(): one leaves within ms of the reset edge;
@@ -47,13 +59,15 @@ class Cia402Drives(Drives):
 
     def __init__(self, bus: can.BusABC, node_ids, counts_per_rev, velocity_factor,
                  torque_limit, rate_hz: float, heartbeat_ms: int = 100, eds: str = "",
-                 drive_timeout_ms: int = 0):
+                 drive_timeout_ms: int = 0, link_counts_per_rev=None):
         """``counts_per_rev``: position increments per motor turn; ``velocity_factor``: rad/s
         per unit of 0x606C; ``torque_limit``: N m per motor, written to 0x6072 so the drive
         enforces it too; ``eds``: a vendor EDS file, or empty for :func:`object_dictionary`;
         ``drive_timeout_ms``: written to RPDO1's event timer 0x1400:05 (CiA 301 deadline
         monitoring: the drive signals EMCY 0x8250 when no RPDO came for that long, and reacts
-        as its fault reaction is set), 0 leaves it alone."""
+        as its fault reaction is set), 0 leaves it alone; ``link_counts_per_rev``: 0x60E4:01
+        increments per joint turn of a link encoder each drive reads (negative: it counts against
+        the joint; zero at the joint's zero), None: none."""
         super().__init__(bus, node_ids)
         n = len(self.ids)
         self.rad_per_count = 2 * math.pi / np.asarray(counts_per_rev, float)
@@ -64,6 +78,13 @@ class Cia402Drives(Drives):
         self.rate_hz, self.heartbeat_ms, self.eds = rate_hz, int(heartbeat_ms), eds
         self.interpolation = cia402.interpolation_period(rate_hz)   # 0x60C2 (ValueError: not exact)
         self.drive_timeout_ms = int(drive_timeout_ms)
+        self.link_rad_per_count = None
+        if link_counts_per_rev is not None:
+            counts = np.asarray(link_counts_per_rev, float)
+            if counts.shape != (n,) or not (np.isfinite(counts) & (counts != 0)).all():
+                raise ValueError(f"link_counts_per_rev = {list(link_counts_per_rev)}: one non-zero value per drive")
+            self.link_rad_per_count = 2 * math.pi / counts
+            self.link_position, self.link_stamp = np.zeros(n), np.full(n, math.nan)
         self.rated_mnm = [0] * n
         self.network = canopen.Network(bus)
         self.nodes = []
@@ -73,7 +94,8 @@ class Cia402Drives(Drives):
         self._status = [None] * n          # newest statusword, None before the first TPDO1
         self._cw = [cia402.DISABLE_VOLTAGE] * n
         self._syncs = 0                    # SYNCs sent
-        self._tpdo1_sync = [-1] * n        # SYNCs sent when the newest unpaired TPDO1 came
+        self._parts = [(-1, 0)] * n        # (SYNCs sent, TPDO bits seen since) of the sample in the making
+        self._whole = 0b111 if self.link_rad_per_count is not None else 0b11  # TPDO1, 2 (and 3)
         self._resetting = [False] * n      # in fault at reset_faults(), not yet seen out of it
         self._reset_at: float | None = None  # first poll after reset_faults(), time.monotonic()
         self._reset_cause = [""] * n       # each drive's fault before the reset
@@ -85,9 +107,10 @@ class Cia402Drives(Drives):
         self._nmt_start_sent = math.inf
 
     @classmethod
-    def from_config(cls, bus, config, torque_limit, rate_hz):
+    def from_config(cls, bus, config, torque_limit, rate_hz, feedback="link"):
         return cls(bus, config.node_ids, config.counts_per_rev, config.velocity_factor, torque_limit,
-                   rate_hz, config.heartbeat_ms, config.eds, config.drive_timeout_ms)
+                   rate_hz, config.heartbeat_ms, config.eds, config.drive_timeout_ms,
+                   config.link_counts_per_rev if feedback == "both" else None)
 
     # -- start-up ---------------------------------------------------------------------------
     def start(self, sdo_timeout: float = 0.5) -> None:
@@ -110,10 +133,13 @@ class Cia402Drives(Drives):
             net.subscribe(0x280 + nid, self._on_tpdo2)
             self.nodes[i].nmt.add_heartbeat_callback(lambda state, i=i: self._on_heartbeat(i, state))
             self.nodes[i].emcy.add_callback(lambda e, i=i: self._on_emcy(i, e))
-            self._index[0x180 + nid] = self._index[0x280 + nid] = i
+            self._index[0x180 + nid] = self._index[0x280 + nid] = self._index[0x380 + nid] = i
             self._emcy[0x080 + nid] = i
             self._expect.update({0x180 + nid: ("TPDO1", TPDO1.size), 0x280 + nid: ("TPDO2", TPDO2.size),
                                  0x080 + nid: ("EMCY", EMCY_SIZE), 0x700 + nid: ("a heartbeat", 1)})
+            if self.link_rad_per_count is not None:
+                net.subscribe(0x380 + nid, self._on_tpdo3)
+                self._expect[0x380 + nid] = ("TPDO3", TPDO3.size)
         self._nmt_start_sent = time.time()  # heartbeats sent before it still say pre-operational
         for node in self.nodes:
             node.nmt.state = "OPERATIONAL"
@@ -134,13 +160,16 @@ class Cia402Drives(Drives):
         node.sdo[cia402.INTERPOLATION_PERIOD][2].raw = exponent
         node.sdo[cia402.MAX_TORQUE].raw = min(65535, round(self.torque_limit[i] * 1e6 / rated))
         node.sdo[0x1017].raw = self.heartbeat_ms
-        for pdo, no, cob, objects in ((node.rpdo, 1, 0x200, (cia402.CONTROLWORD, cia402.TARGET_TORQUE)),
-                                      (node.tpdo, 1, 0x180, (cia402.STATUSWORD, cia402.POSITION_ACTUAL)),
-                                      (node.tpdo, 2, 0x280, (cia402.VELOCITY_ACTUAL, cia402.TORQUE_ACTUAL))):
+        maps = [(node.rpdo, 1, 0x200, ((cia402.CONTROLWORD, 0), (cia402.TARGET_TORQUE, 0))),
+                (node.tpdo, 1, 0x180, ((cia402.STATUSWORD, 0), (cia402.POSITION_ACTUAL, 0))),
+                (node.tpdo, 2, 0x280, ((cia402.VELOCITY_ACTUAL, 0), (cia402.TORQUE_ACTUAL, 0)))]
+        if self.link_rad_per_count is not None:
+            maps.append((node.tpdo, 3, 0x380, ((cia402.ADDITIONAL_POSITION_ACTUAL, 1),)))
+        for pdo, no, cob, objects in maps:
             m = pdo[no]
             m.clear()
-            for index in objects:
-                m.add_variable(index)
+            for index, sub in objects:
+                m.add_variable(index, sub)
             m.cob_id, m.trans_type, m.enabled = cob + node.id, 1, True
             m.save()
             m.pdo_node.network.unsubscribe(m.cob_id, m.on_message)  # the cycle decodes these itself
@@ -232,22 +261,35 @@ class Cia402Drives(Drives):
         i = self._index[cob_id]
         self._status[i], counts = TPDO1.unpack(data)
         self.position[i] = counts * self.rad_per_count[i]
-        self._tpdo1_sync[i] = self._syncs
+        self._part(i, 0b001, timestamp)
 
     def _on_tpdo2(self, cob_id, data, timestamp) -> None:
-        """A sample is complete, and fresh, with the TPDO2 that follows its TPDO1 between the
-        same two SYNCs of ours (a drive sends both on each SYNC, TPDO1 first): with either
-        one lost, statusword and position or velocity and torque would freeze unseen."""
         i = self._index[cob_id]
         vel, tq = TPDO2.unpack(data)
         self.velocity[i] = vel * self.velocity_factor[i]
         self.torque[i] = cia402.permille_to_torque(tq, self.rated_mnm[i])
-        if self._tpdo1_sync[i] != self._syncs:
+        self._part(i, 0b010, timestamp)
+
+    def _on_tpdo3(self, cob_id, data, timestamp) -> None:
+        i = self._index[cob_id]
+        self.link_position[i] = TPDO3.unpack(data)[0] * self.link_rad_per_count[i]
+        self._part(i, 0b100, timestamp)
+
+    def _part(self, i: int, bit: int, timestamp: float) -> None:
+        """A sample is complete, and fresh, once every TPDO of it came between the same two
+        SYNCs of ours (a drive sends them all on each SYNC): with one lost, statusword and
+        position, velocity and torque, or the link angle would freeze unseen."""
+        sync, seen = self._parts[i]
+        seen = (seen if sync == self._syncs else 0) | bit
+        if seen != self._whole:
+            self._parts[i] = (self._syncs, seen)
             return
-        self._tpdo1_sync[i] = -1
+        self._parts[i] = (-1, 0)
         self.received_at[i] = self._now
         self.stamp = timestamp
         self.frames_in[i] += 1
+        if self.link_stamp is not None:
+            self.link_stamp[i] = timestamp
 
     def _on_heartbeat(self, i: int, state: int) -> None:
         if (self.nodes[i].nmt.timestamp or 0.0) < self._nmt_start_sent:

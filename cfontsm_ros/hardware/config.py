@@ -27,6 +27,7 @@ class HardwareConfig:
     heartbeat_ms: int             # CiA 402: 0x1017
     eds: str                      # CiA 402: vendor EDS file, or empty
     drive_timeout_ms: int         # the drives' own watchdog on commands, ms (0: none)
+    link_counts_per_rev: list     # CiA 402: 0x60E4:01 increments per joint turn of a link encoder (feedback: both)
 
     def is_test_bus(self) -> bool:
         """Whether the bus is one made for tests: python-can ``virtual`` or a SocketCAN ``vcan*``

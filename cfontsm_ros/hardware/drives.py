@@ -44,6 +44,8 @@ class Drives(abc.ABC):
         self.position = np.zeros(n)           # rad, motor side
         self.velocity = np.zeros(n)           # rad/s, motor side
         self.torque = np.zeros(n)             # N m, motor side, as the drive reports it
+        self.link_position = None             # rad, joint side, where a link encoder is read too (feedback: both)
+        self.link_stamp = None                # python-can timestamp of each drive's newest sample with it, s
         self.received_at = np.full(n, -math.inf)  # time.monotonic() of the newest feedback
         self.stamp = math.nan                 # python-can timestamp of the newest feedback, s
         self.frames_in = np.zeros(n, dtype=np.int64)
@@ -57,9 +59,11 @@ class Drives(abc.ABC):
     # -- what a protocol provides ---------------------------------------------------------
     @classmethod
     @abc.abstractmethod
-    def from_config(cls, bus: can.BusABC, config, torque_limit, rate_hz: float) -> "Drives":
+    def from_config(cls, bus: can.BusABC, config, torque_limit, rate_hz: float, feedback: str = "link") -> "Drives":
         """The drives a :class:`~cfontsm_ros.hardware.config.HardwareConfig` describes, with
-        ``torque_limit`` (N m per drive, motor side) and the bridge's cycle ``rate_hz``."""
+        ``torque_limit`` (N m per drive, motor side) and the bridge's cycle ``rate_hz``;
+        ``feedback``: what their encoders see (``link``, ``motor``, or ``both``: a link encoder
+        beside the motor's, where the protocol carries one); ValueError if it cannot."""
 
     def start(self) -> None:  # noqa: B027 -- a hook: drives that need no configuring do nothing
         """Configure the drives (may block, at start-up only); raise with the reason."""

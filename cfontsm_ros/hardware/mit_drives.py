@@ -39,7 +39,9 @@ class MitDrives(Drives):
         self.clamped = 0   # commands the range or the limit clamped (should stay 0: the bridge limits first)
 
     @classmethod
-    def from_config(cls, bus, config, torque_limit, rate_hz):
+    def from_config(cls, bus, config, torque_limit, rate_hz, feedback="link"):
+        if feedback == "both":
+            raise ValueError("feedback: both needs a link encoder read by the drive; MIT replies carry one angle")
         return cls(bus, config.node_ids, [config.mit_ranges] * len(config.node_ids), torque_limit,
                    config.mit_reply_id)
 

@@ -10,7 +10,9 @@ than a few commands while a foreign publisher is there are a fault. Services ``~
 With ``feedback: motor`` (the drives' encoders see the motors, as MIT actuators' do) the link
 angle on ``joint_states`` is estimated from the motor angle and torque
 (:mod:`cfontsm_ros.control.link_estimate`, ``link_estimate.*``), and what was measured goes out
-on ``motor_states`` (the motor angle over the ratio, rad, rad/s, N m).
+on ``motor_states`` (the motor angle over the ratio, rad, rad/s, N m). With ``feedback: both``
+(CiA 402 drives reading a link encoder on their second input, ``cia402.link_counts_per_rev``)
+``joint_states`` carries the link encoder's angle and ``motor_states`` the motor's.
 """
 
 from __future__ import annotations
@@ -84,10 +86,11 @@ class BridgeNode(Node):
             # of the stamp's age as large, so a larger one wants a better clock sync).
             clock_skew=p("clock_skew", 0.005, "how far a command's stamp may be ahead of this host's clock, s",
                          0.0, 0.1))
-        self.feedback = p("feedback", "link", "what the drives' encoders see: link (a joint encoder, dual loop) or "
-                          "motor (the link angle is then estimated, link_estimate.*)")
-        if self.feedback not in ("link", "motor"):
-            raise ValueError(f"parameter 'feedback' = {self.feedback!r}: link or motor")
+        self.feedback = p("feedback", "link", "what the drives' encoders see: link (a joint encoder, dual loop), "
+                          "motor (the link angle is then estimated, link_estimate.*) or both (CiA 402: a link "
+                          "encoder read as 0x60E4:01 beside the motor's; motor_states carries the motor's)")
+        if self.feedback not in ("link", "motor", "both"):
+            raise ValueError(f"parameter 'feedback' = {self.feedback!r}: link, motor or both")
         self.estimate = dict(
             J=p("link_estimate.J", [0.02, 0.015], "motor and reducer inertia at the joint, kg m^2 (cfontsm identify)"),
             Dm=p("link_estimate.Dm", [0.2, 0.15], "motor damping at the joint, N m s/rad"),
@@ -117,7 +120,8 @@ class BridgeNode(Node):
     def _start(self, hw, limits, timeouts) -> None:
         """Drives and bridge (configuring the drives, blocking), then the node's interfaces."""
         motor_limit = abs(hw.transmission.torque_to_motor(limits["torque_limit"])).tolist()  # N m, motor side
-        self.drives = drives = drives_class(hw.protocol).from_config(self.bus, hw, motor_limit, self.rate_hz)
+        self.drives = drives = drives_class(hw.protocol).from_config(self.bus, hw, motor_limit, self.rate_hz,
+                                                                     self.feedback)
         self.bridge = Bridge(drives, hw.joints, hw.transmission, drive_timeout=hw.drive_timeout_ms * 1e-3,
                              **timeouts, **limits, estimator=self._link_estimator)
         self.bridge.start()
@@ -131,7 +135,8 @@ class BridgeNode(Node):
 
         self._sub_cmd = self.create_subscription(JointState, "motor_torque_cmd", self._on_cmd, STREAM_SUB)
         self._pub = self.create_publisher(JointState, "joint_states", STREAM_PUB)
-        self._pub_motor = self.create_publisher(JointState, "motor_states", STREAM_PUB) if self.feedback == "motor" else None
+        self._pub_motor = (self.create_publisher(JointState, "motor_states", STREAM_PUB) if self.feedback != "link"
+                           else None)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._check_commanders()
         self.guard.service(SetBool, "~/enable", self._on_enable)
@@ -152,7 +157,7 @@ class BridgeNode(Node):
 
     def _estimator(self, n: int) -> LinkEstimator | None:
         """With ``feedback: motor``, the link-angle estimator from ``link_estimate.*``."""
-        if self.feedback == "link":
+        if self.feedback != "motor":
             return None
         e = self.estimate
         for k in ("J", "Dm", "Ks", "Ds"):
@@ -294,9 +299,10 @@ class BridgeNode(Node):
                       internal_errors=self.internal_errors, zero_torque_cycles=b.zero_cycles,
                       saturated_cycles=b.saturated_cycles, feedback=self.feedback,
                       **diagnostics(self.commanders, self.guard), **loop_values(s))
-        if b.estimator is not None and b.sample.th is not None:  # the cable's deflection the estimate takes off
+        if b.estimator is not None:
             values["link_estimate"] = (f"Ks {list(self.estimate['Ks'])} N m/rad, J {list(self.estimate['J'])} kg m^2, "
                                        f"cutoff {self.estimate['cutoff_hz']:g} Hz")
+        if b.sample.th is not None:  # the cable's deflection: estimated (motor) or measured (both)
             values["deflection_mrad"] = str([round(1e3 * x, 3) for x in (b.sample.th - b.sample.q)])
         why = b.cause or (f"zero torque, {b.command_issue}" if bus_level != level else "")
         statuses = [status(self, "bus", bus_level, b.mode.value + (f": {why}" if why else ""), values)]

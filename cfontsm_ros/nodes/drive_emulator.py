@@ -42,7 +42,8 @@ class DriveEmulatorNode(Node):
 
         q0 = p("initial_q", [-math.pi / 2, 0.0], "rest pose at start, rad")
         plant = declare_arm(self)
-        feedback = p("feedback", "motor", "what the drives' encoders see: motor (th) or link (q, dual loop)")
+        feedback = p("feedback", "motor", "what the drives' encoders see: motor (th), link (q, dual loop) or both "
+                     "(CiA 402: th, and q on a link encoder read as 0x60E4:01)")
         rated = p("cia402.rated_torque_mnm", [2000] * n, "motor rated torque 0x6076 the drives report, mN m")
         never = lambda t: math.inf if t < 0 else t  # noqa: E731
         faults = Faults(
@@ -71,7 +72,8 @@ class DriveEmulatorNode(Node):
         protocol = dict(mit=dict(ranges=[hw.mit_ranges] * n, reply_id=hw.mit_reply_id,
                                  can_timeout=hw.drive_timeout_ms * 1e-3),
                         cia402=dict(rated_torque_mnm=rated, counts_per_rev=hw.counts_per_rev,
-                                    velocity_factor=hw.velocity_factor))[hw.protocol]
+                                    velocity_factor=hw.velocity_factor,
+                                    link_counts_per_rev=hw.link_counts_per_rev))[hw.protocol]
         self.emu = emulator_class(hw.protocol)(self.bus, hw.node_ids, hw.transmission, plant,
                                                q0, faults=faults, feedback=feedback, **protocol)
         self._stop = threading.Event()

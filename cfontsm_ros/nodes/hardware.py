@@ -51,6 +51,10 @@ def declare_hardware(node) -> HardwareConfig:
     vel = list(p("cia402.velocity_factor", [2 * math.pi / 60] * n, "rad/s per unit of 0x606C (rpm: 2 pi / 60)"))
     heartbeat = p("cia402.heartbeat_ms", 100, "drive heartbeat period written to 0x1017, ms (0: not watched)")
     eds = p("cia402.eds", "", "vendor EDS file; empty: the generic objects of cia402_drives")
+    link_counts = list(p("cia402.link_counts_per_rev", [524288] * n,
+                         "0x60E4:01 (a link encoder on the drive's second input) increments per joint turn, "
+                         "negative if it counts against the joint, zero at the joint's zero; used with "
+                         "feedback: both"))
     drive_timeout = p("drive_timeout_ms", 100,
                       "the drives remove torque when no command came for this long, ms (0: they keep the last); "
                       "CiA 402: written to RPDO1's event timer 0x1400:05; MIT: the motors' own CAN timeout, "
@@ -63,5 +67,7 @@ def declare_hardware(node) -> HardwareConfig:
             raise ValueError(f"parameter '{name}' = {value}: in {low}..{high}{unit}")
     if len(counts) != n or len(vel) != n or not all(c > 0 for c in counts) or not all(v > 0 for v in vel):
         raise ValueError("parameters 'cia402.counts_per_rev' and 'cia402.velocity_factor': one positive value per joint")
+    if len(link_counts) != n or not all(link_counts):
+        raise ValueError(f"parameter 'cia402.link_counts_per_rev' = {link_counts}: one non-zero value per joint")
     return HardwareConfig(protocol, interface, channel, bitrate, joints, ids, tr, ranges, reply_id,
-                    counts, vel, heartbeat, eds, drive_timeout)
+                          counts, vel, heartbeat, eds, drive_timeout, link_counts)

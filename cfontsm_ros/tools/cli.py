@@ -230,9 +230,10 @@ def main(argv=None) -> int:
     d.add_argument("--emulate", choices=["mit", "cia402"],
                    help="instead of sim_plant: emulated_arm (bridge + drive_emulator of this protocol on a"
                         " virtual CAN bus)")
-    d.add_argument("--feedback", choices=["link", "motor"], default="link",
-                   help="with --emulate: the drives' encoders see the link (dual loop, default) or the motor (the"
-                        " bridge estimates the link angle; the controller takes config/motor_feedback.yaml's gains)")
+    d.add_argument("--feedback", choices=["link", "motor", "both"], default="link",
+                   help="with --emulate: the drives' encoders see the link (dual loop, default), the motor (the"
+                        " bridge estimates the link angle; the controller takes config/motor_feedback.yaml's gains)"
+                        " or both (cia402: a link encoder beside the motor's)")
     d.add_argument("--rate", default="auto", type=lambda v: v if v == "auto" else float(v),
                    help="controller (and plant or bridge) rate, Hz; auto (default): the highest of the config's and"
                         " 500 and 250 Hz that cfontsm check finds this computer holds now")
@@ -319,8 +320,9 @@ def main(argv=None) -> int:
     i.add_argument("--plant-param", action="append", default=[], metavar="NAME:=VALUE",
                    help="with --excite sim|mit|cia402: a parameter of sim_plant or emulated_arm (repeatable),"
                         " e.g. plant_file:=truth.yaml")
-    i.add_argument("--feedback", choices=["link", "motor"], default="link",
-                   help="with --excite mit|cia402: what the emulated drives' encoders see")
+    i.add_argument("--feedback", choices=["link", "motor", "both"], default="link",
+                   help="with --excite mit|cia402: what the emulated drives' encoders see (both: cia402 only, a link"
+                        " encoder beside the motor's, so the cable is identified too)")
     i.add_argument("--state-timeout", type=float, default=0.05, help="s, as cfontsm demo's (default 0.05)")
     i.add_argument("--priority", type=int, default=0, choices=range(100), metavar="0-99",
                    help="with --excite: SCHED_FIFO priority of the controller's and the plant's loops (their"

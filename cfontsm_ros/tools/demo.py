@@ -45,7 +45,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
          feedback: str = "link", arm_params=(), rate_hz: float | None = None, record=None) -> dict:
     """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller +
     emulated_arm (bridge + drive_emulator on a virtual CAN bus), and measure them from the
-    topics. ``feedback``: what the emulated drives' encoders see (link or motor; with motor the
+    topics. ``feedback``: what the emulated drives' encoders see (link, motor or both; with motor the
     bridge estimates the link angle and the controller takes ``config/motor_feedback.yaml``'s
     gains, before ``controller_params``); ``rate_hz``
     overrides the controller's and the bridge's rate; ``record``: a bag directory for the run's
