@@ -29,6 +29,7 @@ def layouts(n: int) -> dict:
     return {
         "mit": (8,) * n + (6,) * n,                          # command to, reply from each motor
         "cia402": (4,) * n + (0,) + (6,) * n + (6,) * n,     # RPDO1 each, SYNC, TPDO1 + TPDO2 each
+        "cia402+link": (4,) * n + (0,) + (6,) * n + (6,) * n + (4,) * n,  # and TPDO3 each (feedback: both)
     }
 
 
@@ -38,20 +39,20 @@ def main():
     p.add_argument("--rate", type=float, default=1000.0)
     args = p.parse_args()
     print(f"bus load at {BITRATE / 1e6:g} Mbit/s, {N} drives, {args.rate:g} Hz (worst-case stuffing)")
-    print(f"{'protocol':<8} {'frames':>6} {'bits':>5} {'bits/no stuff':>13} {'load':>6} {'max rate Hz':>11}")
+    print(f"{'protocol':<11} {'frames':>6} {'bits':>5} {'bits/no stuff':>13} {'load':>6} {'max rate Hz':>11}")
     loads = {}
     for proto, frames in layouts(N).items():
         c = loads[proto] = CycleLoad(frames, BITRATE)
-        print(f"{proto:<8} {len(frames):>6} {c.bits:>5} {c.bits_best_case:>13} {c.load(args.rate):>6.1%}"
+        print(f"{proto:<11} {len(frames):>6} {c.bits:>5} {c.bits_best_case:>13} {c.load(args.rate):>6.1%}"
               f" {c.max_rate_hz:>11.0f}")
     print("(heartbeats add 2 x 55 bits per 100 ms to cia402: 0.1 %)")
 
     print(f"\nbridge cycle against emulated drives, {args.cycles} cycles at {args.rate:g} Hz")
-    print(f"{'protocol':<8} {'bits/cycle':>10} {'ratio':>6} {'wall p50':>9} {'p99':>7} {'max':>7} "
+    print(f"{'protocol':<11} {'bits/cycle':>10} {'ratio':>6} {'wall p50':>9} {'p99':>7} {'max':>7} "
           f"{'cpu p50':>8} {'p99':>7} {'max':>7}  (µs)")
     period = 1.0 / args.rate
-    for proto in ("mit", "cia402"):
-        arm = VirtualArm(proto, rate_hz=args.rate, feedback="link")
+    for proto in layouts(N):
+        arm = VirtualArm(proto.split("+")[0], rate_hz=args.rate, feedback="both" if proto.endswith("+link") else "link")
         b = arm.bridge
         try:
             t_next = time.monotonic()
@@ -75,7 +76,7 @@ def main():
             arm.close()
         w, c = np.array(wall[100:]) / 1e3, np.array(cpu[100:]) / 1e3
         pct = lambda v: (np.percentile(v, 50), np.percentile(v, 99), v.max())  # noqa: E731
-        print(f"{proto:<8} {bits:>10.1f} {bits / loads[proto].bits:>6.3f} "
+        print(f"{proto:<11} {bits:>10.1f} {bits / loads[proto].bits:>6.3f} "
               + "{:>9.1f} {:>7.1f} {:>7.1f} ".format(*pct(w)) + "{:>8.1f} {:>7.1f} {:>7.1f}".format(*pct(c)))
     print("ratio: measured bits per cycle over the layout's worst case (frames lost or late lower it)")
 

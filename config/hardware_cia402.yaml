@@ -22,6 +22,8 @@
       velocity_factor: [0.10471976, 0.10471976]      # rad/s per unit of 0x606C (rpm)
       heartbeat_ms: 100          # written to 0x1017; three missed beats are a fault
       eds: ""                    # your drive's EDS file, or "" for the generic objects
+      link_counts_per_rev: [524288, 524288]          # 0x60E4:01 increments per joint turn of a link encoder
+                                                     # on the drive's second input; read with bridge feedback: both
 
 bridge:
   ros__parameters:
