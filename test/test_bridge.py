@@ -524,6 +524,26 @@ def test_cia402_link_encoder_beside_the_motors_gives_both_angles(rig):
     assert np.all(rms(seen[:, 4:] - true[:, 4:]) < 0.5 * rms(true[:, 4:])), (rms(seen[:, 4:]), rms(true[:, 4:]))
 
 
+def test_cia402_a_sample_is_its_tpdos_in_order_between_two_syncs():
+    """Parts out of order, a part lost, or a reply straddling our next SYNC make no sample:
+    a late TPDO3 beside the next reply's TPDO1 and TPDO2 would put two instants in one."""
+    with can.Bus(interface="virtual", channel=uuid.uuid4().hex) as bus:
+        d = Cia402Drives(bus, [5], [4096], [1.0], [1.0], 1000.0, link_counts_per_rev=[2 ** 19])
+
+        def parts(*bits, sync=True):
+            d._syncs += sync
+            for b in bits:
+                d._part(0, b, 0.0)
+            return int(d.frames_in[0])
+
+        assert parts(0b001, 0b010, 0b100) == 1            # TPDO1, 2, 3 of one SYNC
+        assert parts(0b100, 0b001, 0b010) == 1            # the reply before's TPDO3, then this one's 1, 2
+        assert parts(0b100) == 1                          # ... and its 3 after our next SYNC
+        assert parts(0b010, 0b100) == 1                   # TPDO1 lost
+        assert parts(0b001, 0b100) == 1                   # TPDO2 lost
+        assert parts(0b001, 0b010, 0b100) == 2
+
+
 def test_cia402_losing_tpdo3_alone_is_no_feedback(rig):
     r = rig("cia402", feedback="both")
     r.enable()

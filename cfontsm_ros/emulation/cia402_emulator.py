@@ -54,6 +54,7 @@ class Cia402Emulator(DriveEmulator):
         self._cw = [0] * n
         self._target = [0] * n
         self._beat_at = [0.0] * n
+        self._link_mapped = [False] * n   # TPDO3 (the link encoder) mapped by the master
         self.start()
 
     def start(self) -> None:
@@ -87,13 +88,15 @@ class Cia402Emulator(DriveEmulator):
 
     def _on_write(self, i: int, index: int, subindex: int, data: bytes) -> None:
         """An SDO write from the master: keep RPDO1's event timer (ms) as drive i's deadline;
-        a mode of operation written is the mode shown (0x6061) from then on; a heartbeat time
-        is kept, and sent by :meth:`_periodic` (canopen's own heartbeat thread could not go
-        silent with the drive)."""
+        a mode of operation written is the mode shown (0x6061) from then on; TPDO3's mapping
+        (the link encoder's) is noted; a heartbeat time is kept, and sent by :meth:`_periodic`
+        (canopen's own heartbeat thread could not go silent with the drive)."""
         if (index, subindex) == (RPDO1_COM, 5):
             self._deadline[i] = int.from_bytes(data, "little") * 1e-3
         elif (index, subindex) == (cia402.MODES_OF_OPERATION, 0):
             self.nodes[i].set_data(cia402.MODES_OF_OPERATION_DISPLAY, 0, data)
+        elif (index, subindex) == (0x1A02, 0):
+            self._link_mapped[i] = int.from_bytes(data, "little") > 0
         elif index == HEARTBEAT_TIME:
             self.nodes[i].nmt.stop_heartbeat()  # started by canopen's own write callback, just before
 
@@ -125,7 +128,7 @@ class Cia402Emulator(DriveEmulator):
             self._reply(0x180 + nid, TPDO1.pack(cia402.statusword(self._state[i]),
                                                 round(p / self.rad_per_count[i])))
             self._reply(0x280 + nid, TPDO2.pack(round(v / self.velocity_factor[i]), torque))
-            if self.feedback == "both" and node.sdo[0x1A02][0].raw:  # the link encoder, mapped by the master
+            if self.feedback == "both" and self._link_mapped[i]:  # the link encoder, mapped by the master
                 q = self.plant.state[i]
                 self._reply(0x380 + nid, TPDO3.pack(round(q / self.rad_per_link_count[i])))
 

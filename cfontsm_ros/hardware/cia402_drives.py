@@ -276,13 +276,20 @@ class Cia402Drives(Drives):
         self._part(i, 0b100, timestamp)
 
     def _part(self, i: int, bit: int, timestamp: float) -> None:
-        """A sample is complete, and fresh, once every TPDO of it came between the same two
-        SYNCs of ours (a drive sends them all on each SYNC): with one lost, statusword and
-        position, velocity and torque, or the link angle would freeze unseen."""
+        """A sample is complete, and fresh, once its TPDOs came in the order a drive sends them
+        on a SYNC (TPDO1 first) between the same two SYNCs of ours: with one lost, statusword
+        and position, velocity and torque, or the link angle would freeze unseen, and a late
+        part of the reply before would mix two instants (the link's and the motor's angles a
+        cycle apart would read as the cable's deflection)."""
         sync, seen = self._parts[i]
-        seen = (seen if sync == self._syncs else 0) | bit
+        if bit == 0b001:
+            sync, seen = self._syncs, 0
+        elif sync != self._syncs or seen != bit - 1:
+            self._parts[i] = (-1, 0)
+            return
+        seen |= bit
         if seen != self._whole:
-            self._parts[i] = (self._syncs, seen)
+            self._parts[i] = (sync, seen)
             return
         self._parts[i] = (-1, 0)
         self.received_at[i] = self._now
