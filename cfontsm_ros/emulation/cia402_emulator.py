@@ -3,9 +3,9 @@
 Each drive answers SDOs (a ``canopen.LocalNode``), follows NMT and the 402 state machine,
 applies the target torque in operation enabled, and sends its TPDOs on every SYNC and a
 heartbeat; with ``feedback="both"`` TPDO3 too, where the master mapped it: the link angle as
-its second encoder's (0x60E4:01). Its watchdog: in NMT operational, a drive faults (EMCY 0x8250, torque off) when no
-RPDO came within RPDO1's event timer 0x1400:05, which the master writes. A fault
-(:attr:`Faults.fault_at`) is the 402 fault state with an EMCY.
+its second encoder's (0x60E4:01). Its watchdog: in NMT operational, a drive faults (EMCY
+0x8250, torque off) when no RPDO came within RPDO1's event timer 0x1400:05, which the master
+writes. A fault (:attr:`Faults.fault_at`) is the 402 fault state with an EMCY.
 """
 
 from __future__ import annotations

@@ -7,9 +7,9 @@ disabled, until :meth:`reset_fault` and :meth:`enable`. Where the drives' encode
 motors (an ``estimator`` given), the link angle is estimated from the motor angle and torque
 (:class:`~cfontsm_ros.control.link_estimate.LinkEstimator`), and the limits are checked on what
 was measured, the motor side; where the drives read a link encoder too (``feedback: both``),
-the link angle is that encoder's and the motor's is kept beside it. Times: ``now`` is time.monotonic() (s),
-but command stamps are checked against the caller's system clock (the ROS clock without
-use_sim_time) and how long ago the command arrived.
+the link angle is that encoder's and the motor's is kept beside it. Times: ``now`` is
+time.monotonic() (s), but command stamps are checked against the caller's system clock (the
+ROS clock without use_sim_time) and how long ago the command arrived.
 """
 
 from __future__ import annotations
