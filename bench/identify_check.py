@@ -2,7 +2,7 @@
 identified model do on that arm about as well as gains tuned on the arm itself.
 
     python bench/identify_check.py --stack sim [--feedback both] [--duration 60] [--budget 60] [--seed 1] [--out DIR]
-                                   [--priority 50]
+                                   [--priority 50] [--rate auto|HZ] [--bag BAG]
 
 The arm: ours with link 1's mass and inertia +30 %, link 2's mass and inertia -30 %, the
 motors' inertia and damping +20 % / -20 %, Coulomb friction +30 % / -30 %, viscous friction
@@ -74,7 +74,7 @@ def offline_experiment(true: ArmModel, duration: float, seed: int) -> Record:
 
 
 def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: Path, priority: int,
-                   feedback: str = "link") -> Path:
+                   feedback: str = "link", rate: str = "auto") -> Path:
     """``cfontsm identify --excite STACK`` with the arm as the plant's ``plant_file``; the bag."""
     from cfontsm_ros.tools.cli import main as cli
 
@@ -83,7 +83,7 @@ def ros_experiment(stack: str, true: ArmModel, duration: float, seed: int, out: 
     bag = out / f"experiment_{stack}"
     code = cli(["identify", "--excite", stack, "--record", str(bag), "--duration", str(duration), "--seed", str(seed),
                 "--state-timeout", "0.1", "--priority", str(priority), "--plant-param", f"plant_file:={truth_file}",
-                "--feedback", feedback])
+                "--feedback", feedback, "--rate", rate])
     if code != 0 and not (bag / "metadata.yaml").is_file():
         sys.exit(f"the experiment on {stack} failed (exit {code}) and recorded nothing")
     if code != 0:
@@ -139,6 +139,9 @@ def main() -> int:
     p.add_argument("--out", help="directory for the bag, the identified scenario and the plot (default: a temporary one)")
     p.add_argument("--priority", type=int, default=0, help="the experiment's loops under SCHED_FIFO (cfontsm identify"
                                                            " --priority; for a computer other jobs share)")
+    p.add_argument("--rate", default="auto", help="the experiment's rate, Hz (cfontsm identify --rate; default auto)")
+    p.add_argument("--bag", help="fit this experiment, recorded before on --stack with this bench's arm (its"
+                                 " truth.yaml), instead of running one")
     args = p.parse_args()
     out = Path(args.out or tempfile.mkdtemp(prefix="identify_check_"))
     out.mkdir(parents=True, exist_ok=True)
@@ -148,8 +151,9 @@ def main() -> int:
         r = identify(offline_experiment(true, args.duration, args.seed))
     else:
         from cfontsm_ros.tools.identify import fit
-        r = fit(ros_experiment(args.stack, true, args.duration, args.seed, out, args.priority, args.feedback),
-                out / "identified.yaml")
+        bag = args.bag or ros_experiment(args.stack, true, args.duration, args.seed, out, args.priority, args.feedback,
+                                         args.rate)
+        r = fit(bag, out / "identified.yaml")
     print(report(r))
     print(f"\nexperiment and fit: {time.perf_counter() - t0:.0f} s; the arm against the truth ({args.stack}):")
     print(f"{'parameter':<10} {'true':>10} {'identified':>11} {'error':>8} {'bound':>6}")

@@ -141,7 +141,11 @@ def test_identification_refuses_a_run_without_motion():
 def test_the_experiment_on_sim_plant_identifies_the_arm_it_runs(tmp_path):
     """cfontsm identify --excite sim on sim_plant running a perturbed arm (plant_file), then
     cfontsm identify BAG: the scenario it writes has that arm's base parameters within 10 %,
-    friction within 20 %, and Ks (halved) within 10 %; the bag holds the excitation it ran."""
+    friction within 20 %, and Ks (halved) within 10 %; the bag holds the excitation it ran, and
+    joint states at the rate given (--rate: the suite's stack rate)."""
+    from nodehelp import stack_rate
+
+    from cfontsm_ros.records.experiment import read_experiment
     from cfontsm_ros.tools.cli import main
 
     truth = perturbed()
@@ -149,8 +153,11 @@ def test_the_experiment_on_sim_plant_identifies_the_arm_it_runs(tmp_path):
     truth_file.write_text(yaml.safe_dump({"name": "truth", "plant": {"model": truth.to_mapping(12)}}))
     bag, out = tmp_path / "run", tmp_path / "my_arm.yaml"
     assert main(["identify", "--excite", "sim", "--record", str(bag), "--duration", "20", "--period", "5",
-                 "--harmonics", "8", "--state-timeout", "0.5", "--plant-param", f"plant_file:={truth_file}"]) == 0
+                 "--harmonics", "8", "--state-timeout", "0.5", "--rate", str(stack_rate()),
+                 "--plant-param", f"plant_file:={truth_file}"]) == 0
     assert (bag / "metadata.yaml").is_file() and Scenario.load(bag / "excitation.yaml").reference["type"] == "sinusoids"
+    period = np.median(np.diff(read_experiment(bag)[0].t))
+    assert 0.8 < period * stack_rate() < 1.25, f"joint states every {1e3 * period:.2f} ms at {stack_rate():g} Hz"
     assert main(["identify", str(bag), "--out", str(out)]) == 0
     assert out.with_name("my_arm_torques.png").is_file()
     found, true = Scenario.load(out).plant["model"], truth.to_mapping()

@@ -194,7 +194,7 @@ def _identify(args) -> int:
         with stop_on_signals():
             s = identify.excite(args.excite, args.record, bounds, torque, args.duration, args.period, args.harmonics,
                                 args.seed, args.params, args.plant_param, args.feedback, args.state_timeout,
-                                args.priority)
+                                args.priority, args.rate)
         if s["ok"]:
             print(f"recorded {s['bag']}; next: cfontsm identify {shlex.quote(s['bag'])} --out my_arm.yaml")
         return 0 if s["ok"] else 1
@@ -327,6 +327,10 @@ def main(argv=None) -> int:
     i.add_argument("--priority", type=int, default=0, choices=range(100), metavar="0-99",
                    help="with --excite: SCHED_FIFO priority of the controller's and the plant's loops (their"
                         " thread_priority and middleware_priority; the recorder a tenth of it); 0: normal")
+    i.add_argument("--rate", default="auto", type=lambda v: v if v == "auto" else float(v),
+                   help="with --excite: the controller's (and sim_plant's or the emulated bridge's) rate, Hz; auto"
+                        " (default): as cfontsm demo's, the highest of the config's and 500 and 250 Hz that cfontsm"
+                        " check finds this computer holds now")
     i.add_argument("--domain-id", type=int, choices=range(102), metavar="0-101",
                    help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     i.set_defaults(func=_identify)

@@ -42,13 +42,16 @@ TOPICS = ["joint_states", "motor_states", "controller/reference", "diagnostics"]
 
 def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duration: float = 60.0, period: float = 10.0,
            harmonics: int = 10, seed: int = 0, controller_params=(), plant_params=(), feedback: str = "link",
-           state_timeout: float = 0.05, priority: int = 0) -> dict:
+           state_timeout: float = 0.05, priority: int = 0, rate_hz: float | str | None = None) -> dict:
     """Run the experiment on ``target`` (``sim``: sim_plant; ``mit`` / ``cia402``: emulated_arm
     with ``feedback``; ``arm``: the bridge already running) for ``duration`` s and record it in
     the new bag directory ``record``, the excitation's scenario file in it as ``excitation.yaml``.
     ``plant_params``: ``name:=value`` for sim_plant or emulated_arm (e.g. ``plant_file:=...``).
     ``priority``: SCHED_FIFO ``thread_priority`` and ``middleware_priority`` of the controller and
     the plant it starts (the recorder at a tenth of it, so it keeps up), 0: normal scheduling.
+    ``rate_hz``: the controller's and the plant's or emulated bridge's rate (on ``arm`` the
+    controller's; the bridge keeps its hardware file's), ``"auto"`` the highest that ``cfontsm
+    check`` finds this computer holds now, as the demo's, None the config's.
     Returns a summary (``ok``, ``failures``, ``bag``, the design's figures)."""
     if target not in TARGETS:
         raise ValueError(f"--excite {target!r}: one of {list(TARGETS)}")
@@ -65,24 +68,30 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     exc_file.write_text(yaml.safe_dump(excitation.scenario(exc, duration, torque_limit=torque_limit), sort_keys=False))
     ros_env()
     cfg = config_dir()
+    kind = "tdc_pd"
+    controller_files = [cfg / "controller.yaml", cfg / "identification.yaml", *controller_params]
+    if rate_hz == "auto":
+        from .demo import auto_rate
+        rate_hz, state_timeout = auto_rate(controller_files[1:], kind, state_timeout,
+                                           target if target in ("mit", "cia402") else None)
+    rate = [f"rate_hz:={float(rate_hz)}"] if rate_hz else []
     names, procs = [], []
     loop = [f"thread_priority:={priority}", f"middleware_priority:={priority}"] if priority else []
     plant_params = [*loop, *plant_params]
     if target == "sim":
         names.append("sim_plant")
-        procs.append(start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}", *plant_params]))
+        procs.append(start_node("sim_plant", [cfg / "sim_plant.yaml"], [f"command_timeout:={state_timeout}", *rate,
+                                                                        *plant_params]))
     elif target in ("mit", "cia402"):
         names.append("emulated_arm")
         procs.append(start_node("emulated_arm", [cfg / f"hardware_{target}.yaml"], [
             f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}", f"bridge:command_timeout:={state_timeout}",
-            f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}", *plant_params]))
-    kind = "tdc_pd"
-    ctrl = [f"reference.file:={exc_file}", f"state_timeout:={state_timeout}",
+            f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}", *[f"bridge:{r}" for r in rate], *plant_params]))
+    ctrl = [f"reference.file:={exc_file}", f"state_timeout:={state_timeout}", *rate,
             f"trajectory.max_velocity:={max(bounds.velocity)}", f"trajectory.max_acceleration:={max(bounds.acceleration)}",
             f"velocity_limit:={max(bounds.velocity)}", f"{kind}.torque_limit:={[float(x) for x in torque_limit]}", *loop]
     names.insert(0, "controller")
-    procs.insert(0, start_node("controller", [cfg / "controller.yaml", cfg / "identification.yaml", *controller_params],
-                               ctrl))
+    procs.insert(0, start_node("controller", controller_files, ctrl))
     names.append("recorder")
     low = [f"thread_priority:={max(1, priority // 10)}", f"middleware_priority:={max(1, priority // 10)}"]
     procs.append(start_node("recorder", extra=[f"path:={record}", f"topics:=[{','.join(TOPICS)}]",
