@@ -11,12 +11,14 @@ CFG = config_dir()
 
 def stack_rate() -> float:
     """The rate (Hz) the process tests whose subject is not timing run the stack at: the highest
-    that ``cfontsm check`` finds this computer holds at the start of the run (1000, 500, 250 or
-    100 Hz; a busy or slow machine gets a lower one), measured once per run and kept in
-    CFONTSM_TEST_RATE (set it to choose)."""
+    that ``cfontsm check --can mit`` finds this computer holds at the start of the run (1000,
+    500, 250 or 100 Hz; a busy or slow machine gets a lower one), measured once per run and kept
+    in CFONTSM_TEST_RATE (set it to choose). With the bridge cycling in the second process, as
+    the check's stand-in for the heavier of the stacks: without it, with one core busy, the
+    check found 1000 Hz fit where the stacks ran at 460-750 Hz and faulted."""
     if "CFONTSM_TEST_RATE" not in os.environ:
         from cfontsm_ros.tools.check import check
-        result = check(1000.0, 0.5, "cfontsm", seconds=2.0)
+        result = check(1000.0, 0.5, "cfontsm", seconds=2.0, can="mit")
         r = result["recommended"]
         os.environ["CFONTSM_TEST_RATE"] = f"{r['rate_hz'] if r else 100.0:g}"
         os.environ["CFONTSM_TEST_RATE_WHY"] = "; ".join(

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, stack_rate, start_loop, wait_for
 
 from cfontsm_ros.tools.processes import start_node, stop_node
 
@@ -201,11 +201,11 @@ STALL_SLACK = ["drive_timeout_ms:=2000", "bridge:feedback_timeout:=1.0", "cia402
     ("fault.fault_at:=12.0", "fault"),
 ], ids=["drop", "malformed", "silent", "fault_at"])  # the README's fault matrix names them so
 def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
-    """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled. Its timeouts
-    are over the stalls of a loaded 2-core host (up to a few hundred ms), which would fault a row
-    expecting "running" and come before a row's own cause; the silent drive still faults, a
-    second later."""
-    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK])
+    """emulated_arm (CiA 402) with a fault injected by parameter, bridge enabled, at the
+    suite's stack rate. Its timeouts are over the stalls of a loaded 2-core host (up to a few
+    hundred ms), which would fault a row expecting "running" and come before a row's own cause;
+    the silent drive still faults, a second later."""
+    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK, f"bridge:rate_hz:={stack_rate():.1f}"])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     ok, why = rec.enable(True, node="bridge")
