@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, rate_args, stack_rate, start_loop, wait_for
 
 from cfontsm_ros.tools.observer import PLANT_STATUS, enable_nodes, wait_heard
 from cfontsm_ros.tools.processes import ros_env
@@ -119,9 +119,9 @@ CONTROLLER = ["state_timeout:=0.5"]
 
 
 def _bridge_enabled(rec, nodes, controller=True):
-    nodes("emulated_arm", BRIDGE, ARM)
+    nodes("emulated_arm", BRIDGE, [*ARM, f"bridge:rate_hz:={stack_rate():.1f}"])
     if controller:
-        nodes("controller", [CFG / "controller.yaml"], CONTROLLER)
+        nodes("controller", [CFG / "controller.yaml"], [*CONTROLLER, *rate_args()])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states from the bridge")
     enable_nodes(rec, ["bridge"])

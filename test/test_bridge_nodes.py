@@ -14,6 +14,7 @@ import uuid
 
 import numpy as np
 import pytest
+from nodehelp import stack_rate
 
 from cfontsm_ros.config import config_dir
 from cfontsm_ros.tools.observer import Observer
@@ -52,8 +53,9 @@ PUBLISHERS = []  # command publishers alive in this process, which an in-process
 def hardware():
     procs = []
 
-    def start(protocol, extra=(), emulator_extra=()):
-        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + COMMANDER + list(extra),
+    def start(protocol, extra=(), emulator_extra=()):  # at the suite's stack rate: not these tests' subject
+        rate = [f"bridge:rate_hz:={stack_rate():.1f}"]
+        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + COMMANDER + rate + list(extra),
                                     DRIVE_SLACK + list(emulator_extra)))
         return procs
 
