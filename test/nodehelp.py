@@ -26,9 +26,10 @@ def stack_rate() -> float:
     return float(os.environ["CFONTSM_TEST_RATE"])
 
 
-def rate_args() -> list:
-    """``rate_hz`` at :func:`stack_rate` for a node's ``-p`` arguments."""
-    return [f"rate_hz:={stack_rate():.1f}"]
+def rate_args(node: str = "") -> list:
+    """``rate_hz`` at :func:`stack_rate` for a node's ``-p`` arguments (with ``node``, for the
+    node of that name only: ``bridge`` inside ``emulated_arm``)."""
+    return [f"{node + ':' if node else ''}rate_hz:={stack_rate():.1f}"]
 
 
 def clear(rec):

@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, rate_args, stack_rate, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, rate_args, start_loop, wait_for
 
 from cfontsm_ros.tools.observer import PLANT_STATUS, enable_nodes, wait_heard
 from cfontsm_ros.tools.processes import ros_env
@@ -119,7 +119,7 @@ CONTROLLER = ["state_timeout:=0.5"]
 
 
 def _bridge_enabled(rec, nodes, controller=True):
-    nodes("emulated_arm", BRIDGE, [*ARM, f"bridge:rate_hz:={stack_rate():.1f}"])
+    nodes("emulated_arm", BRIDGE, [*ARM, *rate_args("bridge")])
     if controller:
         nodes("controller", [CFG / "controller.yaml"], [*CONTROLLER, *rate_args()])
     clear(rec)

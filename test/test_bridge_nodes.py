@@ -14,7 +14,7 @@ import uuid
 
 import numpy as np
 import pytest
-from nodehelp import stack_rate
+from nodehelp import rate_args
 
 from cfontsm_ros.config import config_dir
 from cfontsm_ros.tools.observer import Observer
@@ -54,8 +54,7 @@ def hardware():
     procs = []
 
     def start(protocol, extra=(), emulator_extra=()):  # at the suite's stack rate: not these tests' subject
-        rate = [f"bridge:rate_hz:={stack_rate():.1f}"]
-        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + COMMANDER + rate + list(extra),
+        procs.extend(start_hardware(protocol, SLACK + DRIVE_SLACK + COMMANDER + rate_args("bridge") + list(extra),
                                     DRIVE_SLACK + list(emulator_extra)))
         return procs
 

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, last_cmd, set_params, stack_rate, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, last_cmd, rate_args, set_params, start_loop, wait_for
 
 from cfontsm_ros.tools.processes import start_node, stop_node
 
@@ -205,7 +205,7 @@ def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
     suite's stack rate. Its timeouts are over the stalls of a loaded 2-core host (up to a few
     hundred ms), which would fault a row expecting "running" and come before a row's own cause;
     the silent drive still faults, a second later."""
-    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK, f"bridge:rate_hz:={stack_rate():.1f}"])
+    nodes("emulated_arm", [CFG / "hardware_cia402.yaml"], [fault, *STALL_SLACK, *rate_args("bridge")])
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     ok, why = rec.enable(True, node="bridge")
