@@ -114,6 +114,22 @@ def test_a_position_jump_is_a_velocity_fault_without_measured_velocities(control
     assert "velocity" in node.loop.cause and "velocity_limit" in node.loop.cause, node.loop.cause
 
 
+def test_states_that_stopped_for_longer_than_state_timeout_are_a_fault_though_the_newest_is_fresh(controller):
+    """A tick held through the gap (inside a publish to a frozen sim_plant: 3 of 40 SIGSTOPs of
+    100 ms held it for all of them) sees only a fresh state afterwards; the gap is still a fault."""
+    node = running(controller, "state_timeout:=0.05")
+    node._on_state(state())
+    time.sleep(0.1)  # no tick: the loop was held
+    assert run(node, 1) == [[0.0, 0.0]]
+    assert node.loop.mode.value == "fault", node.loop.cause
+    assert re.fullmatch(r"joint state is stale: none arrived for \d+\.\d ms before this one \(limit 50 ms\)",
+                        node.loop.cause), node.loop.cause
+    node._on_state(state())
+    time.sleep(0.1)  # a wait while disabled is none of the next enable's business
+    node._on_state(state())
+    assert enable(node).success and run(node, 20)[-1] != [0.0, 0.0]
+
+
 def test_the_law_differences_stamps_to_the_nanosecond(controller):
     """Stamps 1 ms apart reach the differentiator as 1 ms apart (as one float near 1.8e9 s a
     stamp is good to 238 ns only)."""

@@ -97,6 +97,7 @@ class ControllerLoop:
         self._jmap = JointMap(self.joints)
         self._trajectory_joints = JointMap(self.joints, strict=True)  # a trajectory names no other joint
         self._latest: JointSample | None = None
+        self._gap = 0.0  # s, the longest wait between two arrivals since the last check
         self._last_stamp: float | None = None
         self._sec0 = 0  # s, the law's time base (see _measure)
         self.reference = None
@@ -203,7 +204,12 @@ class ControllerLoop:
 
     # Inputs -------------------------------------------------------------------------------
     def on_state(self, sample: JointSample) -> None:
-        """Keep the newest joint state; it is checked when a tick uses it."""
+        """Keep the newest joint state; it is checked when a tick uses it. So is the longest
+        wait between two arrivals since the last tick: a tick held longer than state_timeout
+        (inside a publish to a frozen peer, or not scheduled) must still fault on the states
+        having stopped, though the first one it sees again is fresh."""
+        if self._latest is not None:
+            self._gap = max(self._gap, sample.received - self._latest.received)
         self._latest = sample
 
     def _measure(self, now: float, steady: float):
@@ -223,6 +229,10 @@ class ControllerLoop:
         if silent > self.timeout:
             raise ValueError(f"no joint_states received for {silent * 1e3:.1f} ms (limit "
                              f"{self.timeout * 1e3:.0f} ms), though stamped {self.age * 1e3:.1f} ms ago")
+        if self._gap > self.timeout:
+            raise ValueError(f"joint state is stale: none arrived for {self._gap * 1e3:.1f} ms before this "
+                             f"one (limit {self.timeout * 1e3:.0f} ms)")
+        self._gap = 0.0
         if effort is not None:  # what the drives cannot have applied: a glitch or another convention
             check_limit(self.joints, effort, self._effort_limits, "effort", f"{EFFORT_MARGIN:g} x torque_limit", "N m")
         self._last_stamp = stamp
@@ -234,6 +244,7 @@ class ControllerLoop:
         if self.mode == Mode.RUNNING:
             return True, "already running"
         self._last_stamp = None  # a restarted publisher's stamps may start earlier
+        self._gap = 0.0  # the wait for states while disabled is no fault
         if self._latest is not None:
             self._sec0 = self._latest.sec  # the law restarts: its time base may too
         try:
