@@ -1,5 +1,7 @@
 """The command line's checks of its arguments: one error line, before anything starts."""
 
+import pytest
+
 from cfontsm_ros.tools.cli import main
 
 
@@ -42,3 +44,15 @@ def test_identify_checks_its_arguments_before_anything_starts(capsys, monkeypatc
         assert main(["identify", *args]) == 2, args
         err = capsys.readouterr().err
         assert err.startswith("cfontsm identify: error: ") and error in err, err
+
+
+def test_a_rate_that_is_not_positive_and_finite_is_refused(capsys):
+    """0 Hz would read as "not given" (the config's rate), so it is refused with the others."""
+    for command in (["demo"], ["check"], ["compare", "--scenario", "nominal"], ["tune", "--scenario", "nominal"],
+                    ["identify", "--excite", "sim"]):
+        for rate in ("0", "-250", "inf", "nan", "fast"):
+            with pytest.raises(SystemExit) as exit_:
+                main([*command, "--rate", rate])
+            assert exit_.value.code == 2, (command, rate)
+            err = capsys.readouterr().err
+            assert f"argument --rate: {rate}" in err or f"argument --rate: '{rate}'" in err, err

@@ -261,6 +261,23 @@ def configured(params=()) -> tuple[float, float, str]:
         values.get("controller_type", "cfontsm")
 
 
+def auto_rate(controller_params, controller_type, state_timeout: float, emulate) -> tuple[float, float]:
+    """The rate ``--rate auto`` runs the demo or the experiment at: the highest that
+    :func:`check` finds this computer holds now (2 s per rate tried), and a state timeout no
+    shorter than it recommends there."""
+    rate, _, kind = configured(controller_params)
+    result = check(rate, state_timeout, controller_type or kind, seconds=2.0, can=emulate or "")
+    r = result["recommended"]
+    if r is None:
+        rate = result["probes"][-1]["probe"]["rate_hz"]
+        print(f"cfontsm check: no rate holds on this computer now; running at {rate:g} Hz all the same",
+              file=sys.stderr)
+        return rate, state_timeout
+    tried = ", ".join(f"{e['probe']['rate_hz']:g} Hz {'fits' if e['fits'] else 'does not fit'}" for e in result["probes"])
+    print(f"cfontsm check: {tried}; running at {r['rate_hz']:g} Hz", file=sys.stderr)
+    return r["rate_hz"], max(state_timeout, r["state_timeout"])
+
+
 def run(args) -> int:
     rate, timeout, kind = configured(args.params)
     rate = args.rate or rate

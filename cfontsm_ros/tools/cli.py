@@ -36,6 +36,21 @@ def _kinds(text):
     return kinds
 
 
+def _rate(text: str) -> float:
+    """A ``--rate`` in Hz: finite and > 0 (0 would read as "not given")."""
+    try:
+        hz = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a rate in Hz") from None
+    if not 0.0 < hz < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text} Hz: a rate must be finite and > 0")
+    return hz
+
+
+def _rate_or_auto(text: str):
+    return text if text == "auto" else _rate(text)
+
+
 def _yaml(path, load):
     """``load(path)``, a YAML syntax error in the file as one line naming it and where."""
     try:
@@ -234,7 +249,7 @@ def main(argv=None) -> int:
                    help="with --emulate: the drives' encoders see the link (dual loop, default), the motor (the"
                         " bridge estimates the link angle; the controller takes config/motor_feedback.yaml's gains)"
                         " or both (cia402: a link encoder beside the motor's)")
-    d.add_argument("--rate", default="auto", type=lambda v: v if v == "auto" else float(v),
+    d.add_argument("--rate", default="auto", type=_rate_or_auto,
                    help="controller (and plant or bridge) rate, Hz; auto (default): the highest of the config's and"
                         " 500 and 250 Hz that cfontsm check finds this computer holds now")
     d.add_argument("--record", help="write the run's topics to this rosbag2 (MCAP) directory")
@@ -242,7 +257,7 @@ def main(argv=None) -> int:
                    help="ROS_DOMAIN_ID of the run (default: a random one, never this shell's)")
     d.set_defaults(func=_demo)
     k = sub.add_parser("check", help="whether this computer holds the configured loop (a few seconds); exit 1 if not")
-    k.add_argument("--rate", type=float, help="rate_hz to check (default: config/controller.yaml's)")
+    k.add_argument("--rate", type=_rate, help="rate_hz to check (default: config/controller.yaml's)")
     k.add_argument("--state-timeout", type=float, help="state_timeout to check, s (default: the config's)")
     k.add_argument("--controller", choices=list(CONTROLLERS), help="controller_type (default: the config's)")
     k.add_argument("--params", action="append", default=[], help="controller parameter file over the config")
@@ -267,7 +282,7 @@ def main(argv=None) -> int:
     c.add_argument("--gains", action="append", default=[],
                    help="parameter file with gains (repeatable); the order: the shipped gains, a scenario's"
                         " controllers: overrides, these files (the last wins), as cfontsm tune's searched gains")
-    c.add_argument("--rate", type=float, help="run every scenario at this control rate, Hz (its gains: that rate"
+    c.add_argument("--rate", type=_rate, help="run every scenario at this control rate, Hz (its gains: that rate"
                                               " band's shipped ones)")
     c.add_argument("--out", help="directory for CSV time series and PNG plots")
     c.add_argument("--json", help="write the metrics to this JSON file")
@@ -285,7 +300,7 @@ def main(argv=None) -> int:
     t.add_argument("--budget", type=int, default=120,
                    help="evaluations, each one run per scenario (default 120)")
     t.add_argument("--seed", type=int, default=1)
-    t.add_argument("--rate", type=float, help="tune at this control rate, Hz (every scenario's period 1 / rate)")
+    t.add_argument("--rate", type=_rate, help="tune at this control rate, Hz (every scenario's period 1 / rate)")
     t.add_argument("--gains", action="append", default=[],
                    help="start from these gains (over the shipped ones); the order of a run's gains as in"
                         " compare: the shipped gains, a scenario's controllers: overrides, these files, the"
@@ -327,7 +342,7 @@ def main(argv=None) -> int:
     i.add_argument("--priority", type=int, default=0, choices=range(100), metavar="0-99",
                    help="with --excite: SCHED_FIFO priority of the controller's and the plant's loops (their"
                         " thread_priority and middleware_priority; the recorder a tenth of it); 0: normal")
-    i.add_argument("--rate", default="auto", type=lambda v: v if v == "auto" else float(v),
+    i.add_argument("--rate", default="auto", type=_rate_or_auto,
                    help="with --excite: the controller's (and sim_plant's or the emulated bridge's) rate, Hz; auto"
                         " (default): as cfontsm demo's, the highest of the config's and 500 and 250 Hz that cfontsm"
                         " check finds this computer holds now")

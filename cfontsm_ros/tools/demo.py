@@ -10,27 +10,11 @@ from pathlib import Path
 
 from ..config import config_dir
 from ..records.analysis import analyse, plot_analysis
+from .check import auto_rate
 from .observer import PLANT_STATUS, Observer, enable_nodes
 from .processes import check_alive, drive_timeout_ms, ros_env, start_node, stop_node
 
 PLOTS = ("tracking.png", "errors.png", "torques.png")
-
-
-def auto_rate(controller_params, controller_type, state_timeout: float, emulate) -> tuple[float, float]:
-    """The rate the demo runs at: the highest that ``cfontsm check`` finds this computer holds
-    now (2 s per rate tried), and a state timeout no shorter than it recommends there."""
-    from .check import check, configured
-    rate, _, kind = configured(controller_params)
-    result = check(rate, state_timeout, controller_type or kind, seconds=2.0, can=emulate or "")
-    r = result["recommended"]
-    if r is None:
-        rate = result["probes"][-1]["probe"]["rate_hz"]
-        print(f"cfontsm check: no rate holds on this computer now; running at {rate:g} Hz all the same",
-              file=sys.stderr)
-        return rate, state_timeout
-    tried = ", ".join(f"{e['probe']['rate_hz']:g} Hz {'fits' if e['fits'] else 'does not fit'}" for e in result["probes"])
-    print(f"cfontsm check: {tried}; running at {r['rate_hz']:g} Hz", file=sys.stderr)
-    return r["rate_hz"], max(state_timeout, r["state_timeout"])
 
 
 def _check_alive(names, procs) -> None:

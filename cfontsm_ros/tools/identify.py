@@ -71,7 +71,7 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     kind = "tdc_pd"
     controller_files = [cfg / "controller.yaml", cfg / "identification.yaml", *controller_params]
     if rate_hz == "auto":
-        from .demo import auto_rate
+        from .check import auto_rate
         rate_hz, state_timeout = auto_rate(controller_files[1:], kind, state_timeout,
                                            target if target in ("mit", "cia402") else None)
     rate = [f"rate_hz:={float(rate_hz)}"] if rate_hz else []
