@@ -4,6 +4,7 @@ import os
 import time
 
 from cfontsm_ros.config import config_dir
+from cfontsm_ros.runtime.capacity import RATES
 from cfontsm_ros.tools.observer import PLANT_STATUS, wait_heard
 
 CFG = config_dir()
@@ -12,17 +13,21 @@ CFG = config_dir()
 def stack_rate() -> float:
     """The rate (Hz) the process tests whose subject is not timing run the stack at: the highest
     that ``cfontsm check --can mit`` finds this computer holds at the start of the run (1000,
-    500, 250 or 100 Hz; a busy or slow machine gets a lower one), measured once per run and kept
-    in CFONTSM_TEST_RATE (set it to choose). With the bridge cycling in the second process, as
-    the check's stand-in for the heavier of the stacks: without it, with one core busy, the
-    check found 1000 Hz fit where the stacks ran at 460-750 Hz and faulted."""
+    500 or 250 Hz; a busy or slow machine gets a lower one), measured once per run and kept in
+    CFONTSM_TEST_RATE (set it to choose). With the bridge cycling in the second process, as the
+    check's stand-in for the heavier of the stacks: without it, with one core busy, the check
+    found 1000 Hz fit where the stacks ran at 460-750 Hz and faulted. When no rate fits, the
+    lowest band with gains of its own, 250 Hz (the summary line says why): below it the tests'
+    tracking bounds, set for the gains, are not theirs to meet (at 100 Hz, on the 250 Hz gains,
+    the sim stack tracked at 39 mrad against its 20)."""
     if "CFONTSM_TEST_RATE" not in os.environ:
         from cfontsm_ros.tools.check import check
         result = check(1000.0, 0.5, "cfontsm", seconds=2.0, can="mit")
         r = result["recommended"]
-        os.environ["CFONTSM_TEST_RATE"] = f"{r['rate_hz'] if r else 100.0:g}"
+        os.environ["CFONTSM_TEST_RATE"] = f"{r['rate_hz'] if r else min(RATES):g}"
         os.environ["CFONTSM_TEST_RATE_WHY"] = "; ".join(
-            f"{e['probe']['rate_hz']:g} Hz: {'fits' if e['fits'] else ', '.join(e['why'])}" for e in result["probes"])
+            f"{e['probe']['rate_hz']:g} Hz: {'fits' if e['fits'] else ', '.join(e['why'])}" for e in result["probes"]) \
+            + ("" if r else "; none fits: the lowest band with gains")
     return float(os.environ["CFONTSM_TEST_RATE"])
 
 
