@@ -135,7 +135,10 @@ def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
     try:
         wait_for(rec, lambda: (rec.decode() and rec.applied == [0.0, 0.0]), 5.0, "zero applied torque")
         d = diag(rec, "sim_plant: plant")
-        assert "two commanders" in d["command"], d
+        # the intruder is a node outside `commanders`: named so, or counted as the second
+        # publisher, whichever of the plant's graph checks saw it first
+        foreign = f"foreign publisher(s) ['{rec.node.get_fully_qualified_name()}']"
+        assert "two commanders" in d["command"] or d["command"].startswith(foreign), d
     finally:
         rec.node.destroy_publisher(intruder)
     d = diag(rec)
