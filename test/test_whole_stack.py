@@ -21,9 +21,10 @@ def test_whole_stack_tracks_the_reference(protocol):
     # stalls and their faults are test_bridge's and the fault matrix's.
     s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=stack_rate())
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
-    assert s["controller_diagnostics"]["mode"] == "running", s["controller_diagnostics"]
-    assert s["bridge_diagnostics"]["mode"] == "running", s["bridge_diagnostics"]
-    assert max(s["rmse_mrad"]) < 50.0, s["rmse_mrad"]   # the reference swings +-0.5 rad
+    seen = (s["controller_diagnostics"], s["bridge_diagnostics"], s["drives_diagnostics"])
+    assert s["controller_diagnostics"]["mode"] == "running", seen
+    assert s["bridge_diagnostics"]["mode"] == "running", seen
+    assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], seen)   # the reference swings +-0.5 rad
     # the loop's rate by the controller's own count; the recorder (best effort, depth 1, three
     # 1 kHz topics in Python) drops messages under load, so what it received is only a sanity check
     rate = stack_rate()

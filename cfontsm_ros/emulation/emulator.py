@@ -32,6 +32,7 @@ from ..hardware.transmission import Transmission
 from ..plant import CableDrivenArm
 
 FEEDBACK = ("motor", "link", "both")
+MAX_CATCH_UP_S = 0.25  # s of plant time one step to now catches up after a stall (about 25 ms of work at 1 kHz)
 
 
 @dataclass(frozen=True)
@@ -98,12 +99,13 @@ class DriveEmulator:
 
     def advance(self, t: float) -> None:
         """Step the plant to time t exactly, in steps of at most one period, so a reply
-        carries the state at the moment it is sent, as a drive samples it. A stall longer
-        than 50 ms is not caught up (counted in ``time_lost``)."""
+        carries the state at the moment it is sent, as a drive samples it; after a stall the
+        arm moves on as the real one would, up to ``MAX_CATCH_UP_S`` (the rest is counted in
+        ``time_lost``)."""
         lag = t - self._t_plant
-        if lag > 0.05:
-            self.time_lost += lag - 0.05
-            self._t_plant = t - 0.05
+        if lag > MAX_CATCH_UP_S:
+            self.time_lost += lag - MAX_CATCH_UP_S
+            self._t_plant = t - MAX_CATCH_UP_S
         u = self.tr.torque_to_joint(self.tau_motor)
         while t - self._t_plant > 1e-5:
             h = min(t - self._t_plant, self.dt)

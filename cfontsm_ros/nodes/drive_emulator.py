@@ -98,7 +98,8 @@ class DriveEmulatorNode(Node):
         e = self.emu
         values = dict(protocol=self.hw.protocol, frames_in=e.frames_in, frames_out=e.frames_out,
                       silent=e.silent, plant_time_s=f"{e.plant.t:.3f}", running=self._thread.is_alive(),
-                      watchdog_timeouts=e.timeouts, watchdog_after_ms=f"{e.timeout_after * 1e3:.1f}")
+                      plant_time_lost_s=f"{e.time_lost:.3f}", watchdog_timeouts=e.timeouts,
+                      watchdog_after_ms=f"{e.timeout_after * 1e3:.1f}")
         level = "ok" if self._thread.is_alive() else "error"
         publish_diagnostics(self, self._pub_diag, [status(self, "drives", level, "emulating", values)])
 

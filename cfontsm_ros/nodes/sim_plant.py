@@ -42,6 +42,9 @@ from .plant_parameters import declare_arm
 from .recording import start_recording
 
 
+MAX_CATCH_UP_S = 0.25  # s of plant time one late tick steps at most (93 us per step here)
+
+
 class SimPlantNode(Node):
     def __init__(self, **kwargs):
         super().__init__("sim_plant", **kwargs)
@@ -75,6 +78,7 @@ class SimPlantNode(Node):
         self.motor_encoder = Encoder(2, math.radians(motor_res), math.radians(noise), seed + 1)
         self._jmap = JointMap(self.joints, strict=True)  # commands: every name must be a joint
         self._cmd: JointState | None = None
+        self._zero = np.zeros(2)
         self._cause = "no command yet"
         self._stats = LoopStats(self.dt)
         self._zero_ticks = 0
@@ -120,8 +124,10 @@ class SimPlantNode(Node):
         if self.commanders.admit(self._sub_cmd.get_publisher_count()):
             self._cmd = msg
 
-    def _command(self) -> np.ndarray:
-        """The newest command as joint torques, or zero with the reason in ``_cause``."""
+    def _command(self) -> tuple[np.ndarray, int]:
+        """The newest command as joint torques and the ROS time (ns) it counts until, its stamp
+        plus ``command_timeout``; zero torque and 0 if there is none or it is bad. ``_cause``
+        says why, or that it is past that time now (its torque still counts before then)."""
         msg = self._cmd
         try:
             if self._commanders > 1:
@@ -134,9 +140,8 @@ class SimPlantNode(Node):
                 raise ValueError("no command yet")
             if len(msg.effort) != len(msg.name):
                 raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
-            age = self.get_clock().now().nanoseconds * 1e-9 - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
-            if age > self.timeout:
-                raise ValueError(f"command {age * 1e3:.1f} ms old (limit {self.timeout * 1e3:.0f} ms)")
+            stamp = Time.from_msg(msg.header.stamp).nanoseconds
+            age = (self.get_clock().now().nanoseconds - stamp) * 1e-9
             if age < -self.timeout:  # a clock or stamping fault: it would be held for ever
                 raise ValueError(f"command stamped {-age * 1e3:.1f} ms in the future (limit {self.timeout * 1e3:.0f} ms)")
             tau = np.asarray(msg.effort, float)[self._jmap.index(msg.name)]
@@ -144,26 +149,30 @@ class SimPlantNode(Node):
                 raise ValueError(f"non-finite command {tau.tolist()}")
         except ValueError as exc:
             self._cause = str(exc)
-            return np.zeros(2)
-        self._cause = ""
-        return tau
+            return np.zeros(2), 0
+        self._cause = f"command {age * 1e3:.1f} ms old (limit {self.timeout * 1e3:.0f} ms)" if age > self.timeout else ""
+        return tau, stamp + int(self.timeout * 1e9)
 
     def _tick(self) -> None:
-        """Advance the plant to the wall clock: the real arm does not wait for a late tick,
-        so a late tick steps twice (up to 5 steps; a longer lag is dropped), and a tick that
-        comes early does nothing."""
+        """Advance the plant to the wall clock: the real arm does not wait for a late tick, so
+        a late tick steps as many periods as are due (up to ``MAX_CATCH_UP_S`` of them; the rest
+        of a longer lag is dropped), each with the newest command while it counts at that step's
+        time and zero after, and a tick that comes early does nothing."""
         start = time.perf_counter()
         due = int((start - self._t0) / self.dt) - self._steps
         if due <= 0:
             return
-        if due > 5:
-            self._dropped += due - 5
-            self._steps += due - 5
-            due = 5
-        tau = self._command()
+        most = max(1, int(MAX_CATCH_UP_S * self.rate_hz))
+        if due > most:
+            self._dropped += due - most
+            self._steps += due - most
+            due = most
+        tau, until = self._command()
         self._zero_ticks += bool(self._cause)
-        for _ in range(due):
-            self._applied = self.actuator.apply(tau, self.dt)
+        step_ns = self.dt * 1e9
+        for k in range(1, due + 1):
+            held = self._ros_t0 + (self._steps + k) * step_ns <= until
+            self._applied = self.actuator.apply(tau if held else self._zero, self.dt)
             self.plant.step(self._applied, self.dt)
         self._steps += due
         x = self.plant.state

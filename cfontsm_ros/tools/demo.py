@@ -85,6 +85,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         rec.spin_for(1.5, until=lambda: "controller: loop" in rec.diagnostics)
         diag = dict(rec.diagnostics.get("controller: loop", {}))
         plant_diag = dict(rec.diagnostics.get(PLANT_STATUS["can" if emulate else "sim"], {}))
+        drives_diag = dict(rec.diagnostics.get("drive_emulator: drives", {}))
     finally:
         codes = {name: stop_node(p) for name, p in zip(names, procs)}
         if rec is not None:
@@ -98,6 +99,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         print(f"FAILED: {line}", file=sys.stderr)
     summary = dict(ok=not failures, failures=failures, duration_s=duration, controller_diagnostics=typed(diag),
                    exit_codes=codes, **{("bridge" if emulate else "sim_plant") + "_diagnostics": typed(plant_diag)})
+    if emulate:
+        summary["drives_diagnostics"] = typed(drives_diag)  # the emulated arm's: plant time lost to stalls
     t_from = min(duration / 2, 5.0)
     try:
         res = analyse(rec.decode(), t_from)
