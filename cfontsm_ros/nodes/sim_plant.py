@@ -41,7 +41,6 @@ from .common import (
 from .plant_parameters import declare_arm
 from .recording import start_recording
 
-
 MAX_CATCH_UP_S = 0.25  # s of plant time one late tick steps at most (93 us per step here)
 
 
