@@ -446,8 +446,9 @@ def test_two_commanders_on_a_remapped_command_topic_zero_the_sim_plant():
         m.header.stamp = plant.get_clock().now().to_msg()
         plant._on_cmd(m)
         plant._count_commanders()
-        assert not plant._command().any() and plant._cause == "2 publishers on /arm/cmd (two commanders)", \
-            plant._cause
+        tau, until = plant._command()
+        assert not tau.any() and until == 0, (tau, until)
+        assert plant._cause == "2 publishers on /arm/cmd (two commanders)", plant._cause
         for other in others:
             other.destroy_node()
         plant.destroy_node()

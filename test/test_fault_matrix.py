@@ -213,9 +213,13 @@ def test_can_faults_in_the_emulated_arm(rec, nodes, fault, expect):
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states")
     ok, why = rec.enable(True, node="bridge")
     assert ok, why
-    if expect == "fault":
-        wait_for(rec, lambda: rec.diagnostics.get("bridge: bus", {}).get("mode") == "fault", 20.0, "the fault")
-    else:
+    faulted = lambda: rec.diagnostics.get("bridge: bus", {}).get("mode") == "fault"  # noqa: E731
+    if expect == "fault" and not rec.spin_for(20.0, until=faulted):
+        d, e = rec.diagnostics.get("bridge: bus", {}), rec.diagnostics.get("drive_emulator: drives", {})
+        pytest.fail(f"no fault within 20 s of the enable: bridge {d.get('mode')} {d.get('cause')!r}; drives: plant "
+                    f"time {e.get('plant_time_s')} s, lost {e.get('plant_time_lost_s')} s, frames in {e.get('frames_in')}, "
+                    f"out {e.get('frames_out')}, running {e.get('running')}")
+    if expect != "fault":
         rec.spin_for(3.0)
     d = diag(rec, "bridge: bus")
     assert d["mode"] == expect, d

@@ -21,7 +21,10 @@ def test_whole_stack_tracks_the_reference(protocol):
     # stalls and their faults are test_bridge's and the fault matrix's.
     s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=stack_rate())
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
-    seen = (s["controller_diagnostics"], s["bridge_diagnostics"], s["drives_diagnostics"])
+    c, b, d = s["controller_diagnostics"], s["bridge_diagnostics"], s["drives_diagnostics"]
+    seen = (f"controller {c.get('mode')} {c.get('cause')!r} at {c.get('rate_hz')} Hz, missed periods "
+            f"{c.get('missed_periods')}; bridge {b.get('mode')} {b.get('cause')!r}; drives: plant time "
+            f"{d.get('plant_time_s')} s, lost {d.get('plant_time_lost_s')} s, frames in {d.get('frames_in')}")
     assert s["controller_diagnostics"]["mode"] == "running", seen
     assert s["bridge_diagnostics"]["mode"] == "running", seen
     assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], seen)   # the reference swings +-0.5 rad
