@@ -52,6 +52,7 @@ def rig(request):
 
     def make(protocol, **kw):
         kw.setdefault("feedback_timeout", 0.5)  # a stall of a loaded host is no fault, but where timed
+        kw.setdefault("heartbeat_ms", 500)      # (three CiA 402 heartbeats of 100 ms: a 335 ms stall faulted one)
         made.append(Rig(protocol, **kw))
         return made[-1]
 

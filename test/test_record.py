@@ -117,9 +117,10 @@ def test_demo_record_holds_what_the_nodes_published(tmp_path):
     from cfontsm_ros.records.bag_reader import read_bag
     from cfontsm_ros.tools.demo import demo
     # 5 s: the recorder may start a second or more after the controller on a loaded host, and the
-    # record must still hold over 2 s of commands
+    # record must still hold over 2 s of commands. 0.5 s allowed for a stalled process, as in
+    # test_whole_stack: the test is about the record (beside a busy loop a 339 ms stale state faulted it)
     s = demo(duration=5.0, plot_dir=None, record=tmp_path / "demo_bag", json_path=tmp_path / "s.json",
-             rate_hz=stack_rate())
+             rate_hz=stack_rate(), state_timeout=0.5)
     assert s["exit_codes"]["recorder"] == 0
     with Reader(tmp_path / "demo_bag") as r:
         counts = {c.topic: c.msgcount for c in r.connections}

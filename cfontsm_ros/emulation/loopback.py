@@ -26,15 +26,16 @@ COUNTS_PER_REV = (16384, 8192)
 class VirtualArm:
     """Two drives of ``protocol`` behind a :class:`Bridge` (joints ``joint1``, ``joint2``;
     direction +1/-1, ratio 2/3, offset 0.1/-0.2 rad so every conversion shows);
-    ``drive_timeout_ms``: the drives' own watchdog on the master (0: none)."""
+    ``drive_timeout_ms``: the drives' own watchdog on the master (0: none); ``heartbeat_ms``: the
+    CiA 402 drives' heartbeat period (three missed are a fault)."""
 
     def __init__(self, protocol: str, faults: Faults = Faults(), rate_hz: float = 1000.0,
-                 feedback: str = "motor", drive_timeout_ms: int = 0, **limits):
+                 feedback: str = "motor", drive_timeout_ms: int = 0, heartbeat_ms: int = 100, **limits):
         self.channel = uuid.uuid4().hex
         self.buses = [can.Bus(interface="virtual", channel=self.channel) for _ in range(2)]
         self.tr = Transmission([1, -1], [2.0, 3.0], [0.1, -0.2])
         cfg = HardwareConfig(protocol, "virtual", self.channel, 1_000_000, ["joint1", "joint2"], list(NODE_IDS),
-                             self.tr, mit.MitRanges(), 0, list(COUNTS_PER_REV), [2 * math.pi / 60] * 2, 100, "",
+                             self.tr, mit.MitRanges(), 0, list(COUNTS_PER_REV), [2 * math.pi / 60] * 2, heartbeat_ms, "",
                              drive_timeout_ms, [2 ** 19, -(2 ** 18)])
         extra = dict(mit=dict(can_timeout=drive_timeout_ms * 1e-3),
                      cia402=dict(rated_torque_mnm=list(RATED_MNM), counts_per_rev=list(COUNTS_PER_REV),
