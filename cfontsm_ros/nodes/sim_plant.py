@@ -71,6 +71,8 @@ class SimPlantNode(Node):
         self.guard = Guard(self, declare_operators(self))
 
         self.dt = 1.0 / self.rate_hz
+        self._step_ns = self.dt * 1e9
+        self._most = max(1, int(MAX_CATCH_UP_S * self.rate_hz))  # periods one late tick steps at most
         self.plant = declare_arm(self)
         self.actuator = Actuator(limit)
         self.encoder = Encoder(2, math.radians(res), math.radians(noise), seed)
@@ -139,7 +141,7 @@ class SimPlantNode(Node):
                 raise ValueError("no command yet")
             if len(msg.effort) != len(msg.name):
                 raise ValueError(f"{len(msg.name)} names but {len(msg.effort)} efforts")
-            stamp = Time.from_msg(msg.header.stamp).nanoseconds
+            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
             age = (self.get_clock().now().nanoseconds - stamp) * 1e-9
             if age < -self.timeout:  # a clock or stamping fault: it would be held for ever
                 raise ValueError(f"command stamped {-age * 1e3:.1f} ms in the future (limit {self.timeout * 1e3:.0f} ms)")
@@ -161,16 +163,14 @@ class SimPlantNode(Node):
         due = int((start - self._t0) / self.dt) - self._steps
         if due <= 0:
             return
-        most = max(1, int(MAX_CATCH_UP_S * self.rate_hz))
-        if due > most:
-            self._dropped += due - most
-            self._steps += due - most
-            due = most
+        if due > self._most:
+            self._dropped += due - self._most
+            self._steps += due - self._most
+            due = self._most
         tau, until = self._command()
         self._zero_ticks += bool(self._cause)
-        step_ns = self.dt * 1e9
         for k in range(1, due + 1):
-            held = self._ros_t0 + (self._steps + k) * step_ns <= until
+            held = self._ros_t0 + (self._steps + k) * self._step_ns <= until
             self._applied = self.actuator.apply(tau if held else self._zero, self.dt)
             self.plant.step(self._applied, self.dt)
         self._steps += due
