@@ -1,19 +1,19 @@
 # Gains of the cfontsm controller (ROS 2 parameter file; --params-file).
-# Made by: cfontsm tune --controller cfontsm --scenario nominal --scenario slow_loop --scenario payload --rate 250 --budget 150 --seed 1 --out config/gains/250hz/cfontsm.yaml
-# Tuned on nominal, slow_loop, payload (worst of them) with seed 1 and 150 evaluations: objective 0.1018 at the start -> 0.003301;
-# worst scenario: RMSE [0.0011361, 0.005463] rad, chattering [0.166, 0.034] N m, saturated [0.0, 0.0] s.
+# Made by: cfontsm tune --family train --rate 250 --controller cfontsm --budget 60 --seed 2 --out config/gains/250hz/cfontsm.yaml
+# Tuned on family train (16 plants, mean + worst 20 %) by sobol-nm with seed 2 and 60 evaluations: objective 0.07178 at the start -> 0.01578;
+# worst plant: RMSE [0.0077885, 0.016809] rad, chattering [0.166, 0.043] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
     cfontsm:
-      mbar: [0.0294912, 0.00567533]
-      a1: [0.122911, 0.122911]
-      lambda1: [0.43473, 0.43473]
-      b1: [0.808962, 0.808962]
-      a2: [2.7836, 2.7836]
-      lambda2: [0.810837, 0.810837]
-      b2: [0.760674, 0.760674]
-      k1: [27.222, 27.222]
-      k2: [0.131525, 0.131525]
-      gamma: [0.549252, 0.549252]
+      mbar: [0.026779, 0.00542595]
+      a1: [0.0688396, 0.0688396]
+      lambda1: [0.472455, 0.472455]
+      b1: [0.846687, 0.846687]
+      a2: [3.82804, 3.82804]
+      lambda2: [0.81286, 0.81286]
+      b2: [0.756206, 0.756206]
+      k1: [25.2061, 25.2061]
+      k2: [0.183975, 0.183975]
+      gamma: [0.586977, 0.586977]
       tde_cutoff_hz: [50.0, 50.0]
       torque_limit: [20.0, 10.0]

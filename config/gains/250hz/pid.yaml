@@ -1,12 +1,12 @@
 # Gains of the pid controller (ROS 2 parameter file; --params-file).
-# Made by: cfontsm tune --controller pid --scenario nominal --scenario slow_loop --scenario payload --rate 250 --budget 150 --seed 1 --out config/gains/250hz/pid.yaml
-# Tuned on nominal, slow_loop, payload (worst of them) with seed 1 and 150 evaluations: objective 0.5127 at the start -> 0.007445;
-# worst scenario: RMSE [0.0065935, 0.0082953] rad, chattering [0.091, 0.009] N m, saturated [0.0, 0.0] s.
+# Made by: cfontsm tune --family train --rate 250 --controller pid --budget 60 --seed 1 --out config/gains/250hz/pid.yaml
+# Tuned on family train (16 plants, mean + worst 20 %) by sobol-nm with seed 1 and 60 evaluations: objective 0.1306 at the start -> 0.0262;
+# worst plant: RMSE [0.0178192, 0.0179547] rad, chattering [0.44, 0.019] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
     pid:
-      kp: [99.9535, 25.0288]
-      ki: [56.9902, 132.22]
-      kd: [2.98415, 0.0588189]
-      i_clamp: [6.80358, 6.80358]
+      kp: [59.0669, 39.5731]
+      ki: [120.433, 91.1275]
+      kd: [5.59755, 0.0535443]
+      i_clamp: [8.23977, 8.23977]
       torque_limit: [20.0, 10.0]

@@ -1,16 +1,16 @@
 # Gains of the fontsm_integral controller (ROS 2 parameter file; --params-file).
-# Made by: cfontsm tune --controller fontsm_integral --scenario nominal --scenario slow_loop --scenario payload --rate 500 --budget 150 --seed 1 --out config/gains/500hz/fontsm_integral.yaml
-# Tuned on nominal, slow_loop, payload (worst of them) with seed 1 and 150 evaluations: objective 0.6047 at the start -> 0.001008;
-# worst scenario: RMSE [0.0004696, 0.0015388] rad, chattering [0.518, 0.17] N m, saturated [0.0, 0.0] s.
+# Made by: cfontsm tune --family train --rate 500 --controller fontsm_integral --budget 60 --seed 1 --out config/gains/500hz/fontsm_integral.yaml
+# Tuned on family train (16 plants, mean + worst 20 %) by sobol-nm with seed 1 and 60 evaluations: objective 0.4503 at the start -> 0.01032;
+# worst plant: RMSE [0.0044134, 0.0123585] rad, chattering [0.389, 0.083] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
     fontsm_integral:
-      mbar: [0.0294046, 0.00833503]
-      a: [0.172004, 0.172004]
-      lambda: [0.884801, 0.884801]
-      b: [0.147032, 0.147032]
-      k1: [5.53111, 5.53111]
-      k2: [10.5292, 10.5292]
-      gamma: [0.817826, 0.817826]
+      mbar: [0.027301, 0.00585557]
+      a: [2.52748, 2.52748]
+      lambda: [0.803807, 0.803807]
+      b: [0.445815, 0.445815]
+      k1: [12.0653, 12.0653]
+      k2: [0.387171, 0.387171]
+      gamma: [0.617865, 0.617865]
       tde_cutoff_hz: [50.0, 50.0]
       torque_limit: [20.0, 10.0]
