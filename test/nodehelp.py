@@ -19,7 +19,8 @@ def stack_rate() -> float:
     found 1000 Hz fit where the stacks ran at 460-750 Hz and faulted. When no rate fits, the
     lowest band with gains of its own, 250 Hz (the summary line says why): below it the tests'
     tracking bounds, set for the gains, are not theirs to meet (at 100 Hz, on the 250 Hz gains,
-    the sim stack tracked at 39 mrad against its 20)."""
+    the sim stack tracked at 39 mrad against its 20). A test that finds the stack not holding
+    it lowers it (:func:`lower_stack_rate`)."""
     if "CFONTSM_TEST_RATE" not in os.environ:
         from cfontsm_ros.tools.check import check
         result = check(1000.0, 0.5, "cfontsm", seconds=2.0, can="mit")
@@ -29,6 +30,22 @@ def stack_rate() -> float:
             f"{e['probe']['rate_hz']:g} Hz: {'fits' if e['fits'] else ', '.join(e['why'])}" for e in result["probes"]) \
             + ("" if r else "; none fits: the lowest band with gains")
     return float(os.environ["CFONTSM_TEST_RATE"])
+
+
+def lower_stack_rate(reached_hz: float, who: str) -> float | None:
+    """After a run of the stack at :func:`stack_rate` whose controller reached only
+    ``reached_hz``, under 95 % of it (the check's stand-in is lighter than the stack, so on a
+    slow or busy day it can pass a rate the stack then does not hold): the next band below, for
+    this test and the ones after it, with the reason added to the summary line; None at the
+    lowest band (the caller's run then stands)."""
+    rate = stack_rate()
+    lower = [r for r in RATES if r < rate]
+    if not lower:
+        return None
+    os.environ["CFONTSM_TEST_RATE"] = f"{max(lower):g}"
+    os.environ["CFONTSM_TEST_RATE_WHY"] = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller") + \
+        f"; lowered to {max(lower):g} Hz by {who}: the stack ran at {reached_hz:.0f} of {rate:g} Hz"
+    return max(lower)
 
 
 def rate_args(node: str = "") -> list:

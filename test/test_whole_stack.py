@@ -5,7 +5,7 @@ import json
 import os
 
 import pytest
-from nodehelp import stack_rate
+from nodehelp import lower_stack_rate, stack_rate
 
 from cfontsm_ros.tools.demo import demo
 
@@ -14,23 +14,34 @@ pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 PROTOCOLS = ("mit", "cia402")
 
 
+def _seen(s: dict) -> str:
+    c, b, d = s["controller_diagnostics"], s["bridge_diagnostics"], s["drives_diagnostics"]
+    return (f"controller {c.get('mode')} {c.get('cause')!r} at {c.get('rate_hz')} Hz, missed periods "
+            f"{c.get('missed_periods')}; bridge {b.get('mode')} {b.get('cause')!r} at {b.get('rate_hz')} Hz; "
+            f"drives: plant time {d.get('plant_time_s')} s, lost {d.get('plant_time_lost_s')} s, "
+            f"frames in {d.get('frames_in')}")
+
+
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_whole_stack_tracks_the_reference(protocol):
     # At the rate this computer holds now (stack_rate). 0.5 s allowed for a stalled process
     # (state, feedback and command timeouts), as in test_soak: the test is about tracking;
     # stalls and their faults are test_bridge's and the fault matrix's.
-    s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=stack_rate())
+    rate = stack_rate()
+    s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
+    reached = float(s["controller_diagnostics"]["rate_hz"])
+    # the premise, measured: the stack held the rate (a loop short of it tracks on late, irregular
+    # samples, which is not this test's subject); if not, once more a band lower
+    if reached < 0.95 * rate and (lower := lower_stack_rate(reached, f"test_whole_stack[{protocol}]")):
+        print(f"{rate:g} Hz not held ({_seen(s)}): again at {lower:g} Hz")
+        rate = lower
+        s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
-    c, b, d = s["controller_diagnostics"], s["bridge_diagnostics"], s["drives_diagnostics"]
-    seen = (f"controller {c.get('mode')} {c.get('cause')!r} at {c.get('rate_hz')} Hz, missed periods "
-            f"{c.get('missed_periods')}; bridge {b.get('mode')} {b.get('cause')!r}; drives: plant time "
-            f"{d.get('plant_time_s')} s, lost {d.get('plant_time_lost_s')} s, frames in {d.get('frames_in')}")
-    assert s["controller_diagnostics"]["mode"] == "running", seen
-    assert s["bridge_diagnostics"]["mode"] == "running", seen
-    assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], seen)   # the reference swings +-0.5 rad
+    assert s["controller_diagnostics"]["mode"] == "running", _seen(s)
+    assert s["bridge_diagnostics"]["mode"] == "running", _seen(s)
+    assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], _seen(s))   # the reference swings +-0.5 rad
     # the loop's rate by the controller's own count; the recorder (best effort, depth 1, three
     # 1 kHz topics in Python) drops messages under load, so what it received is only a sanity check
-    rate = stack_rate()
     assert 0.5 * rate < float(s["controller_diagnostics"]["rate_hz"]) < 1.1 * rate, s["controller_diagnostics"]
     assert s["command_rate_hz"] > 0.2 * rate
 
