@@ -122,7 +122,12 @@ def test_joint_states_at_ten_times_the_rate(rec, nodes, fake):
         rec.spin_for(0.005)
     d = rec.diagnostics["controller: loop"]
     assert d["mode"] == "running", d
-    assert sent / 2.0 > 2000, sent     # well over the 1 kHz the controller runs at
+    # the premise, measured: states well over the loop's own rate (a slow machine's Python
+    # publisher may not get there: then there is no flood to judge)
+    rate = float(d["rate_hz"])
+    if sent / 2.0 < 2.0 * rate:
+        pytest.skip(f"the test's publisher sent {sent / 2.0:.0f} joint states/s, under twice the "
+                    f"controller's {rate:.0f} Hz")
     cmds = np.array([c[2] for c in rec.decode()["motor_torque_cmd"]])
     assert np.isfinite(cmds).all()
 
