@@ -39,13 +39,13 @@ def lower_stack_rate(reached_hz: float, who: str) -> float | None:
     this test and the ones after it, with the reason added to the summary line; None at the
     lowest band (the caller's run then stands)."""
     rate = stack_rate()
-    lower = [r for r in RATES if r < rate]
-    if not lower:
+    lower = max((r for r in RATES if r < rate), default=None)
+    if lower is None:
         return None
-    os.environ["CFONTSM_TEST_RATE"] = f"{max(lower):g}"
+    os.environ["CFONTSM_TEST_RATE"] = f"{lower:g}"
     os.environ["CFONTSM_TEST_RATE_WHY"] = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller") + \
-        f"; lowered to {max(lower):g} Hz by {who}: the stack ran at {reached_hz:.0f} of {rate:g} Hz"
-    return max(lower)
+        f"; lowered to {lower:g} Hz by {who}: the stack ran at {reached_hz:.0f} of {rate:g} Hz"
+    return lower
 
 
 def rate_args(node: str = "") -> list:
