@@ -37,7 +37,7 @@ import numpy as np
 from cfontsm_ros.config import config_dir
 from cfontsm_ros.tools.demo import loop_failures
 from cfontsm_ros.tools.observer import PLANT_STATUS, Observer, enable_nodes
-from cfontsm_ros.tools.processes import drive_timeout_ms, ros_env, split_cpus, start_node, stop_node
+from cfontsm_ros.tools.processes import ros_env, split_cpus, stall_args, start_node, stop_node
 
 
 def rss_mib(pid: int) -> float:
@@ -66,8 +66,7 @@ def start(stack: str, protocol: str, timeout: float, priority: int, middleware: 
         procs["sim_plant"] = start_node("sim_plant", [cfg / "sim_plant.yaml"], plant + [f"rate_hz:={rate}"])
     else:
         procs["emulated_arm"] = start_node("emulated_arm", [cfg / f"hardware_{protocol}.yaml"], plant + [
-            "feedback:=link", f"bridge:feedback_timeout:={timeout}", f"bridge:command_timeout:={timeout}",
-            f"drive_timeout_ms:={drive_timeout_ms(timeout)}", f"bridge:rate_hz:={rate}"])
+            "feedback:=link", *stall_args(timeout), f"bridge:rate_hz:={rate}"])
     procs["controller"] = start_node("controller", [cfg / "controller.yaml"],
                                      prio + [f"state_timeout:={timeout}", f"cpu_affinity:={loop}",
                                              f"cpu_dma_latency:={dma_latency}", f"rate_hz:={rate}"])

@@ -87,6 +87,17 @@ def wait_joint_states(rec, n=50, timeout=30.0):
     assert rec.spin_for(timeout, until=lambda: len(rec.raw["joint_states"]) > n), "no joint_states from the bridge"
 
 
+def enable_bridge(rec, tries=3):
+    """Enable the bridge. A relay stall before it (no feedback or no heartbeat for the slack
+    above) latches a fault that refuses the enable: reset it and try again, as an operator would."""
+    for _ in range(tries):
+        ok, why = rec.enable(True, node="bridge")
+        if ok or not any(k in why for k in ("no feedback", "no heartbeat")):
+            break
+        rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
+    assert ok, why
+
+
 def hold_torque(rec, tau, seconds, **kw):
     end = time.monotonic() + seconds
     while time.monotonic() < end:
@@ -136,7 +147,7 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
     drive_timeout_ms. Without that watchdog they would hold the last torque."""
     bridge, _ = hardware(protocol, ["drive_timeout_ms:=500"], ["drive_timeout_ms:=500"])  # over relay stalls
     wait_joint_states(rec)
-    assert rec.enable(True, node="bridge")[0]
+    enable_bridge(rec)
     end = time.monotonic() + 5.0     # until the drives apply it (the enable takes some cycles)
     while not (rec.plant and np.abs(rec.plant[-1].effort).min() > 0.5) and time.monotonic() < end:
         hold_torque(rec, [1.5, -0.8], 0.05)
@@ -172,7 +183,7 @@ def test_a_stopped_bridge_leaves_no_torque_held(rec, hardware, protocol):
 def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     hardware(protocol)
     wait_joint_states(rec)
-    assert rec.enable(True, node="bridge")[0]
+    enable_bridge(rec)
     intruder = rec.node.create_publisher(rec.JointState, "motor_torque_cmd", 10)
     try:
         assert rec.spin_for(5.0, until=lambda: bus_diag(rec, 2.0)["mode"] == "fault")
@@ -186,7 +197,7 @@ def test_two_commanders_fault_and_reset_fault(rec, hardware, protocol):
     for _ in range(3):  # a relay stall can fault it again on feedback or heartbeat: try again
         ok, msg = rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
         assert ok, msg
-        assert rec.enable(True, node="bridge")[0]
+        enable_bridge(rec)
         d = bus_diag(rec, tau=[0.5, 0.0])
         if d["mode"] == "running" or not any(k in d["cause"] for k in ("no feedback", "no heartbeat")):
             break

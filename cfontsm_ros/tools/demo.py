@@ -12,7 +12,7 @@ from ..config import config_dir
 from ..records.analysis import analyse, plot_analysis
 from .check import auto_rate
 from .observer import PLANT_STATUS, Observer, enable_nodes
-from .processes import check_alive, drive_timeout_ms, ros_env, start_node, stop_node
+from .processes import check_alive, ros_env, stall_args, start_node, stop_node
 
 PLOTS = ("tracking.png", "errors.png", "torques.png")
 
@@ -45,8 +45,7 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
             Path(plot_dir, name).unlink(missing_ok=True)
     if emulate:
         # the same allowance for a stalled process as the controller's state_timeout
-        arm = [f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}",
-               f"bridge:command_timeout:={state_timeout}", f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}"]
+        arm = [f"feedback:={feedback}", *stall_args(state_timeout)]
         arm += [f"bridge:rate_hz:={float(rate_hz)}"] if rate_hz else []
         procs, names = [start_node("emulated_arm", [cfg / f"hardware_{emulate}.yaml", *arm_params], arm)], ["emulated_arm"]
     else:  # the same allowance for a stalled controller as for a stalled plant; the plant at the loop's rate

@@ -33,7 +33,7 @@ from ..offline import excitation, identify
 from ..offline.arm_model import ArmModel, tde_check
 from ..offline.scenario import Scenario
 from .observer import PLANT_STATUS, Observer, enable_nodes
-from .processes import check_alive, drive_timeout_ms, ros_env, start_node, stop_node
+from .processes import check_alive, ros_env, stall_args, start_node, stop_node
 
 TARGETS = ("sim", "mit", "cia402", "arm")
 # what the fit reads (the reference bounds the run), and no more: a recorder that falls behind drops messages
@@ -85,8 +85,7 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
     elif target in ("mit", "cia402"):
         names.append("emulated_arm")
         procs.append(start_node("emulated_arm", [cfg / f"hardware_{target}.yaml"], [
-            f"feedback:={feedback}", f"bridge:feedback_timeout:={state_timeout}", f"bridge:command_timeout:={state_timeout}",
-            f"drive_timeout_ms:={drive_timeout_ms(state_timeout)}", *[f"bridge:{r}" for r in rate], *plant_params]))
+            f"feedback:={feedback}", *stall_args(state_timeout), *[f"bridge:{r}" for r in rate], *plant_params]))
     ctrl = [f"reference.file:={exc_file}", f"state_timeout:={state_timeout}", *rate,
             f"trajectory.max_velocity:={max(bounds.velocity)}", f"trajectory.max_acceleration:={max(bounds.acceleration)}",
             f"velocity_limit:={max(bounds.velocity)}", f"{kind}.torque_limit:={[float(x) for x in torque_limit]}", *loop]

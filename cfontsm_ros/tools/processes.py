@@ -3,6 +3,7 @@ loopback in a domain of their own: what the demo, the benchmarks and the tests u
 
 from __future__ import annotations
 
+import math
 import os
 import random
 import signal
@@ -84,10 +85,14 @@ def _wait_for_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> 
     raise RuntimeError(f"drive_emulator did not serve port {port} within {timeout:g} s")
 
 
-def drive_timeout_ms(state_timeout: float) -> int:
-    """The emulated drives' watchdog for a stack given ``state_timeout`` s against stalls:
-    twice that (at least 100 ms), so a stall trips the bridge's own checks first."""
-    return max(100, round(2000 * state_timeout))
+def stall_args(state_timeout: float) -> list[str]:
+    """emulated_arm's parameters for a stack given ``state_timeout`` s against stalls: the
+    bridge's feedback and command timeouts that long, CiA 402 heartbeats at a third of it (three
+    missed are a fault; at least 100 ms), and the drives' own watchdog at twice it (at least
+    100 ms), so a stall trips the bridge's own checks first."""
+    return [f"bridge:feedback_timeout:={state_timeout}", f"bridge:command_timeout:={state_timeout}",
+            f"cia402.heartbeat_ms:={max(100, math.ceil(1000 * state_timeout / 3))}",
+            f"drive_timeout_ms:={max(100, round(2000 * state_timeout))}"]
 
 
 def start_hardware(protocol: str, extra=(), emulator_extra=()) -> list:
