@@ -14,9 +14,9 @@ def stack_rate() -> float:
     """The rate (Hz) the process tests whose subject is not timing run the stack at: the highest
     that ``cfontsm check --can mit`` finds this computer holds at the start of the run (1000,
     500 or 250 Hz; a busy or slow machine gets a lower one), measured once per run and kept in
-    CFONTSM_TEST_RATE (set it to choose). With the bridge cycling in the second process, as the
-    check's stand-in for the heavier of the stacks: without it, with one core busy, the check
-    found 1000 Hz fit where the stacks ran at 460-750 Hz and faulted. When no rate fits, the
+    CFONTSM_TEST_RATE (set it to choose). With the MIT stack's ``emulated_arm`` beside it, the
+    heavier of the stacks: without it, with one core busy, the check found 1000 Hz fit where the
+    stacks ran at 460-750 Hz and faulted. When no rate fits, the
     lowest band with gains of its own, 250 Hz (the summary line says why): below it the tests'
     tracking bounds, set for the gains, are not theirs to meet (at 100 Hz, on the 250 Hz gains,
     the sim stack tracked at 39 mrad against its 20). A test that finds the stack not holding
@@ -34,8 +34,8 @@ def stack_rate() -> float:
 
 def lower_stack_rate(reached_hz: float, who: str) -> float | None:
     """After a run of the stack at :func:`stack_rate` whose controller reached only
-    ``reached_hz``, under 95 % of it (the check's stand-in is lighter than the stack, so on a
-    slow or busy day it can pass a rate the stack then does not hold): the next band below, for
+    ``reached_hz``, under 95 % of it (the check leaves out the controller's other topics and the
+    demo's observer, so on a slow or busy day it can pass a rate the stack then does not hold): the next band below, for
     this test and the ones after it, with the reason added to the summary line; None at the
     lowest band (the caller's run then stands)."""
     rate = stack_rate()

@@ -5,10 +5,10 @@ A stand-in for the stack runs at the configured ``rate_hz``: this process runs a
 tick does, and publishes a JointState that a second process sends straight back. It measures
 the timer's rate and period, the law's compute per tick and the round trip, then judges them
 (:mod:`cfontsm_ros.runtime.capacity`): whether the rate and ``state_timeout`` fit, and if not,
-the highest rate that does and the timeouts to give the nodes. With ``--can``, the second
-process also cycles a bridge at that rate against emulated drives on a virtual bus, as
-``emulated_arm`` runs them beside the controller, and its cycle is judged too. Exits 0 when
-the configuration fits, 1 when it does not.
+the highest rate that does and the timeouts to give the nodes. With ``--can``, a third process
+is the CAN stack's own: ``emulated_arm`` (bridge and drive emulator, as the demo starts it) at
+that rate, enabled and commanded by the stand-in at zero torque, and the bridge's cycle rate is
+judged too, from its diagnostics. Exits 0 when the configuration fits, 1 when it does not.
 """
 
 from __future__ import annotations
@@ -26,14 +26,15 @@ from ..config import config_dir, controller_gains, load_parameters
 from ..control import make_controller
 from ..control.trajectory import Sinusoids
 from ..runtime.capacity import Probe, candidate_rates, judge
-from .processes import ros_env
+from ..runtime.commanders import CALL_AGAIN
+from .processes import check_alive, ros_env, stall_args, start_node, stop_node
 
 PING, PONG = "cfontsm_check/ping", "cfontsm_check/pong"
+NODE = "cfontsm_check"  # the stand-in's node: with --can, the bridge's commander and operator
 
 
-def _echo(protocol: str, rate_hz: float) -> None:
-    """The second process: every ping back as a pong, until stdin closes; with ``protocol``,
-    a bridge cycling against emulated drives of it beside (its figures, a JSON line, at the end)."""
+def _echo() -> None:
+    """The second process: every ping back as a pong, until stdin closes."""
     import rclpy
     from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
@@ -49,23 +50,17 @@ def _echo(protocol: str, rate_hz: float) -> None:
     ex.add_node(node)
     done = threading.Event()
     threading.Thread(target=lambda: (sys.stdin.read(), done.set()), daemon=True).start()
-    bridge = {}
-    if protocol:
-        cycling = threading.Thread(target=lambda: bridge.update(_cycle_bridge(rate_hz, protocol, done)), daemon=True)
-        cycling.start()
     print("ready", flush=True)
     while not done.is_set():
         ex.spin_once(timeout_sec=0.1)
     node.destroy_node()
     rclpy.try_shutdown()
-    if protocol:
-        cycling.join(10.0)
-        print(json.dumps(bridge), flush=True)
 
 
 def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float = 1.0, can: str = "") -> Probe:
     """Run the stand-in at ``rate_hz`` for ``seconds`` (after ``settle`` s of discovery); with
-    ``can`` (mit, cia402), a bridge of that protocol cycling in the second process."""
+    ``can`` (mit, cia402), ``emulated_arm`` of that protocol at that rate beside it, enabled and
+    commanded at zero torque by the stand-in's tick, as the controller commands it."""
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
@@ -74,14 +69,19 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
     from ..nodes.common import STEADY, STREAM_PUB, STREAM_SUB, make_executor
 
     env = ros_env()
-    echo = subprocess.Popen([sys.executable, "-m", "cfontsm_ros.tools.check", "--echo", can, str(rate_hz)], env=env,
+    echo = subprocess.Popen([sys.executable, "-m", "cfontsm_ros.tools.check", "--echo"], env=env,
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    # stalls are not this check's subject (its rate and the round trip are): 1 s allowed
+    arm = start_node("emulated_arm", [config_dir() / f"hardware_{can}.yaml"], [
+        *stall_args(1.0), f"bridge:rate_hz:={float(rate_hz)}", f"bridge:commanders:=[/{NODE}]",
+        f"bridge:operators:=[/{NODE}]"]) if can else None
     ctx = Context()
-    rclpy.init(context=ctx)
     try:
+        rclpy.init(context=ctx)
         echo.stdout.readline()  # "ready": the child has its node
-        node = Node("cfontsm_check", context=ctx)
+        node = Node(NODE, context=ctx)
         pub = node.create_publisher(JointState, PING, STREAM_PUB)
+        bridge = _BridgeWatch(node, arm) if arm else None
         sent, back = {}, {}
         node.create_subscription(JointState, PONG, lambda m: back.setdefault(m.header.frame_id, time.perf_counter()),
                                  STREAM_SUB)
@@ -104,6 +104,8 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
             if measuring[0]:
                 sent[msg.header.frame_id] = pc()
             pub.publish(msg)
+            if bridge:
+                bridge.command(node.get_clock().now().to_msg())
             ctrl.advance()
             if measuring[0]:
                 ticks.append(a)
@@ -118,23 +120,30 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
             ex.spin_once(timeout_sec=0.05)
             if pc() > end + 10.0:
                 raise RuntimeError("the echo process did not subscribe within 10 s")
+        if bridge:
+            bridge.enable(ex)
         measuring[0] = True
+        if bridge:
+            bridge.measuring = True
         end = pc() + seconds
         while pc() < end:
             ex.spin_once(timeout_sec=0.05)
         measuring[0] = False
+        if bridge:  # until its first diagnostics after the window (once a second)
+            bridge.close_window(ex)
         drain = pc() + 0.2
         while pc() < drain:
             ex.spin_once(timeout_sec=0.02)
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=ctx)
+        if arm is not None:
+            stop_node(arm)
         try:
-            out, _ = echo.communicate(timeout=15)  # closes its stdin: it stops
+            echo.communicate(timeout=15)  # closes its stdin: it stops
         except subprocess.TimeoutExpired:
             echo.kill()
-            out, _ = echo.communicate()
-    bridge = _bridge_report(out) if can else {}
+            echo.communicate()
     period = np.diff(np.array(ticks))
     rtt = np.array([back[k] - s for k, s in sent.items() if k in back])
     if len(period) < 10 or len(rtt) < 10:
@@ -144,55 +153,89 @@ def probe(rate_hz: float, seconds: float, kind: str = "cfontsm", settle: float =
                  float(period.max() * ms), float(np.percentile(compute, 50) * us),
                  float(np.percentile(compute, 99) * us), float(np.percentile(rtt, 50) * ms),
                  float(np.percentile(rtt, 99) * ms), float(rtt.max() * ms), len(sent) - len(rtt), len(sent),
-                 bridge)
+                 bridge.figures() if bridge else {})
 
 
-def _bridge_report(out: str) -> dict:
-    """The bridge's figures, the second process's last line; ``bridge_mode`` says if there were none."""
-    lines = out.strip().splitlines()
-    try:
-        report = json.loads(lines[-1]) if lines else {}
-    except ValueError:
-        report = {}
-    return report if isinstance(report, dict) and "bridge_mode" in report else \
-        {"bridge_mode": "no report from the second process"}
+class _BridgeWatch:
+    """The stand-in's side of ``emulated_arm``: its bridge enabled, commanded at zero torque each
+    tick, and its ``bridge: bus`` diagnostics kept (those of the measuring window)."""
 
+    def __init__(self, node, arm):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from sensor_msgs.msg import JointState
+        from std_srvs.srv import SetBool
 
-def _cycle_bridge(rate_hz: float, protocol: str, done: threading.Event, start_up: float = 0.5) -> dict:
-    """A bridge's cycle against emulated drives of ``protocol`` (the emulator in a thread, as
-    in ``emulated_arm``), paced at ``rate_hz`` until ``done``; after ``start_up`` s its rate,
-    cycle time and longest gap (Hz, µs, ms)."""
-    from ..emulation.loopback import VirtualArm
+        from ..nodes.common import STREAM_PUB, STREAM_SUB
 
-    arm = VirtualArm(protocol, rate_hz=rate_hz, feedback_timeout=1.0, enable_timeout=5.0)
-    zero = np.zeros(2)
-    try:
-        period, starts, cost = 1.0 / rate_hz, [], []
-        pc = time.perf_counter
-        begin = nxt = pc()
-        while not done.is_set():
-            nxt += period
-            delay = nxt - pc()
-            if delay > 0:
-                time.sleep(delay)
-            else:
-                nxt = pc()  # late: the next cycle a period from now, no catch-up (as the node's timer)
-            a = pc()
-            arm.bridge.cycle(time.monotonic(), zero)  # running, zero torque: every check, no motion
-            if arm.bridge.mode.value == "disabled" and np.isfinite(arm.bridge.sample.stamp):
-                arm.bridge.enable(True, time.monotonic())
-            if a - begin > start_up:
-                cost.append(pc() - a)
-                starts.append(a)
-        mode = arm.bridge.mode.value + (f" ({arm.bridge.cause})" if arm.bridge.cause else "")
-    finally:
-        arm.close()
-    if len(starts) < 10:
-        return {"bridge_mode": mode}
-    gaps = np.diff(starts)
-    return {"bridge_rate_hz": float(1.0 / gaps.mean()), "bridge_cycle_p50_us": float(np.percentile(cost, 50) * 1e6),
-            "bridge_cycle_p99_us": float(np.percentile(cost, 99) * 1e6),
-            "bridge_gap_max_ms": float(gaps.max() * 1e3), "bridge_mode": mode}
+        self.node, self.arm, self.measuring = node, arm, False
+        self.states = 0
+        self.seen: list = []        # (stamp s, values) of the window's diagnostics
+        self.last: dict = {}
+        self.refused = ""
+        self._cmd = JointState(name=["joint1", "joint2"], effort=[0.0, 0.0])
+        self._pub = node.create_publisher(JointState, "motor_torque_cmd", STREAM_PUB)
+        self._enable = node.create_client(SetBool, "bridge/enable")
+        self._request = SetBool.Request(data=True)
+        node.create_subscription(JointState, "joint_states", self._on_state, STREAM_SUB)
+        node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+
+    def _on_state(self, msg) -> None:
+        self.states += 1
+
+    def _on_diag(self, msg) -> None:
+        for st in msg.status:
+            if st.name == "bridge: bus":
+                self.last = {kv.key: kv.value for kv in st.values}
+                if self.measuring:
+                    self.seen.append((msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, self.last))
+
+    def command(self, stamp) -> None:
+        self._cmd.header.stamp = stamp
+        self._pub.publish(self._cmd)
+
+    def _spin(self, ex, seconds: float, until) -> bool:
+        end = time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            check_alive(["emulated_arm"], [self.arm])
+            ex.spin_once(timeout_sec=0.05)
+            if until():
+                return True
+        return False
+
+    def enable(self, ex, timeout: float = 30.0) -> None:
+        """Once its joint states come, ``bridge/enable``; a refusal is kept as its mode."""
+        if not self._spin(ex, timeout, lambda: self.states > 10):
+            raise RuntimeError(f"no joint_states from emulated_arm within {timeout:g} s")
+        end = time.perf_counter() + timeout
+        while True:
+            fut = self._enable.call_async(self._request)
+            self._spin(ex, 5.0, fut.done)
+            res = fut.result()
+            if res is None:
+                self._enable.remove_pending_request(fut)
+            self.refused = "no answer to bridge/enable" if res is None else "" if res.success else res.message
+            if not self.refused.endswith(CALL_AGAIN) or time.perf_counter() > end:
+                return
+            self._spin(ex, 0.2, lambda: False)
+
+    def close_window(self, ex) -> None:
+        n = len(self.seen)
+        self._spin(ex, 1.5, lambda: len(self.seen) > n)
+        self.measuring = False
+
+    def figures(self) -> dict:
+        """Rate (Hz: its cycles over the window, between its first and last diagnostics there),
+        cycle time p50 / p99 (µs) and longest gap (ms, its last 10000 cycles), and its mode."""
+        d = self.last
+        if not d:
+            return {"bridge_mode": "no diagnostics from emulated_arm"}
+        mode = d["mode"] + (f" ({d['cause']})" if d.get("cause") else "")
+        mode = f"not enabled ({self.refused})" if self.refused else mode
+        (t0, first), (t1, newest) = (self.seen[0], self.seen[-1]) if self.seen else ((0.0, d), (0.0, d))
+        rate = (float(newest["ticks"]) - float(first["ticks"])) / (t1 - t0) if t1 - t0 > 0.5 else float(d["rate_hz"])
+        return {"bridge_rate_hz": rate, "bridge_cycle_p50_us": float(d["compute_p50_us"]),
+                "bridge_cycle_p99_us": float(d["compute_p99_us"]), "bridge_gap_max_ms": float(d["period_max_ms"]),
+                "bridge_mode": mode}
 
 
 def check(rate_hz: float, state_timeout: float, kind: str, seconds: float = 3.0, can: str = "") -> dict:
@@ -292,4 +335,4 @@ def run(args) -> int:
 
 if __name__ == "__main__":
     if sys.argv[1:2] == ["--echo"]:
-        _echo(sys.argv[2], float(sys.argv[3]))
+        _echo()
