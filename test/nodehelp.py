@@ -41,11 +41,11 @@ def stack_fits() -> bool:
 
 
 def lower_stack_rate(reached_hz: float, who: str) -> float | None:
-    """After a run of the stack at :func:`stack_rate` whose controller reached only
-    ``reached_hz``, under 95 % of it (the check leaves out the controller's other topics and the
-    demo's observer, so on a slow or busy day it can pass a rate the stack then does not hold): the next band below, for
-    this test and the ones after it, with the reason added to the summary line; None at the
-    lowest band (the caller's run then stands)."""
+    """After a run of the stack at :func:`stack_rate` that reached only ``reached_hz``, under 95 %
+    of it (the check leaves out the controller's other topics and the demo's observer, and its
+    probe is short, so on a slow or busy day it can pass a rate the stack then does not hold):
+    the next band below, for this test and the ones after it, with the reason added to the
+    summary line; None at the lowest band (the caller's run then stands)."""
     rate = stack_rate()
     lower = max((r for r in RATES if r < rate), default=None)
     if lower is None:

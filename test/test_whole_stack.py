@@ -22,6 +22,11 @@ def _seen(s: dict) -> str:
             f"frames in {d.get('frames_in')}")
 
 
+def _reached(s: dict) -> float:
+    """The slower of the controller's and the bridge's rates (Hz), by their own counts."""
+    return min(float(s["controller_diagnostics"]["rate_hz"]), float(s["bridge_diagnostics"].get("rate_hz", 0.0)))
+
+
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_whole_stack_tracks_the_reference(protocol):
     # At the rate this computer holds now (stack_rate). 0.5 s allowed for a stalled process
@@ -29,16 +34,17 @@ def test_whole_stack_tracks_the_reference(protocol):
     # stalls and their faults are test_bridge's and the fault matrix's.
     rate = stack_rate()
     s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
-    reached = float(s["controller_diagnostics"]["rate_hz"])
-    # the premise, measured: the stack held the rate (a loop short of it tracks on late, irregular
-    # samples, which is not this test's subject); if not, once more a band lower
+    # the premise, measured: the stack held the rate, controller and bridge (a loop short of it
+    # tracks on late, irregular samples, which is not this test's subject); if not, once more a
+    # band lower
+    reached = _reached(s)
     if reached < 0.95 * rate and (lower := lower_stack_rate(reached, f"test_whole_stack[{protocol}]")):
         print(f"{rate:g} Hz not held ({_seen(s)}): again at {lower:g} Hz")
         rate = lower
         s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["bridge_diagnostics"]["mode"] == "running", _seen(s)
-    reached = float(s["controller_diagnostics"]["rate_hz"])
+    reached = _reached(s)
     if not stack_fits() or reached < 0.95 * rate:
         # The premise not met: no band fits this computer now, or the stack did not hold this
         # one. Then it tracks on late, irregular samples (on a busy 2-core machine at 250 Hz:
@@ -47,7 +53,7 @@ def test_whole_stack_tracks_the_reference(protocol):
         # controller ran or its following-error limit stopped it.
         c = s["controller_diagnostics"]
         assert c["mode"] == "running" or c.get("cause", "").startswith("tracking error"), _seen(s)
-        why = (f"the stack ran at {reached:g} of {rate:g} Hz" if stack_fits() else
+        why = (f"the stack ran at {reached:g} of {rate:g} Hz (the slower of controller and bridge)" if stack_fits() else
                f"cfontsm check found no rate band this computer holds ({os.environ.get('CFONTSM_TEST_RATE_WHY')})")
         rmse = [round(x, 1) for x in s.get("rmse_mrad", [])]
         pytest.skip(f"tracking not judged: {why}; {_seen(s)}; RMSE {rmse or 'none'} mrad")
