@@ -40,10 +40,11 @@ def stack_fits() -> bool:
     return os.environ.get("CFONTSM_TEST_RATE_FITS", "1") == "1"
 
 
-def lower_stack_rate(reached_hz: float, who: str) -> float | None:
-    """After a run of the stack at :func:`stack_rate` that reached only ``reached_hz``, under 95 %
-    of it (the check leaves out the controller's other topics and the demo's observer, and its
-    probe is short, so on a slow or busy day it can pass a rate the stack then does not hold):
+def lower_stack_rate(short: str, who: str) -> float | None:
+    """After a run of the stack at :func:`stack_rate` that did not hold it (``short`` says how:
+    under 95 % of the rate, or over 1 % of the controller's ticks longer than a period; the check
+    leaves out the controller's other topics and the demo's observer, and its probe is short, so
+    on a slow or busy day it can pass a rate the stack then does not hold):
     the next band below, for this test and the ones after it, with the reason added to the
     summary line; None at the lowest band (the caller's run then stands)."""
     rate = stack_rate()
@@ -52,7 +53,7 @@ def lower_stack_rate(reached_hz: float, who: str) -> float | None:
         return None
     os.environ["CFONTSM_TEST_RATE"] = f"{lower:g}"
     os.environ["CFONTSM_TEST_RATE_WHY"] = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller") + \
-        f"; lowered to {lower:g} Hz by {who}: the stack ran at {reached_hz:.0f} of {rate:g} Hz"
+        f"; lowered to {lower:g} Hz by {who}: at {rate:g} Hz, {short}"
     return lower
 
 

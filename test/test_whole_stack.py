@@ -7,7 +7,7 @@ import os
 import pytest
 from nodehelp import lower_stack_rate, stack_fits, stack_rate
 
-from cfontsm_ros.tools.demo import demo
+from cfontsm_ros.tools.demo import MIN_RATE_SHARE, demo, loop_failures
 
 pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
 
@@ -22,9 +22,15 @@ def _seen(s: dict) -> str:
             f"frames in {d.get('frames_in')}")
 
 
-def _reached(s: dict) -> float:
-    """The slower of the controller's and the bridge's rates (Hz), by their own counts."""
-    return min(float(s["controller_diagnostics"]["rate_hz"]), float(s["bridge_diagnostics"].get("rate_hz", 0.0)))
+def _short(s: dict, rate: float) -> str:
+    """Why the stack did not hold ``rate`` (Hz), empty if it did: the demo's own verdict on the
+    controller's loop (its rate, and ticks over a period at most 1 %) and the bridge's rate by its
+    own count, each at least 95 %."""
+    why = loop_failures(s["controller_diagnostics"])
+    bridge = float(s["bridge_diagnostics"].get("rate_hz", 0.0))
+    if bridge < MIN_RATE_SHARE * rate:
+        why.append(f"bridge at {bridge:.0f} of {rate:g} Hz")
+    return "; ".join(why)
 
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
@@ -37,15 +43,14 @@ def test_whole_stack_tracks_the_reference(protocol):
     # the premise, measured: the stack held the rate, controller and bridge (a loop short of it
     # tracks on late, irregular samples, which is not this test's subject); if not, once more a
     # band lower
-    reached = _reached(s)
-    if reached < 0.95 * rate and (lower := lower_stack_rate(reached, f"test_whole_stack[{protocol}]")):
-        print(f"{rate:g} Hz not held ({_seen(s)}): again at {lower:g} Hz")
+    if (short := _short(s, rate)) and (lower := lower_stack_rate(short, f"test_whole_stack[{protocol}]")):
+        print(f"{rate:g} Hz not held ({short}; {_seen(s)}): again at {lower:g} Hz")
         rate = lower
         s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["bridge_diagnostics"]["mode"] == "running", _seen(s)
-    reached = _reached(s)
-    if not stack_fits() or reached < 0.95 * rate:
+    short = _short(s, rate)
+    if not stack_fits() or short:
         # The premise not met: no band fits this computer now, or the stack did not hold this
         # one. Then it tracks on late, irregular samples (on a busy 2-core machine at 250 Hz:
         # 9-81 mrad, once in three runs over the following-error limit), which is not the law's
@@ -53,7 +58,7 @@ def test_whole_stack_tracks_the_reference(protocol):
         # controller ran or its following-error limit stopped it.
         c = s["controller_diagnostics"]
         assert c["mode"] == "running" or c.get("cause", "").startswith("tracking error"), _seen(s)
-        why = (f"the stack ran at {reached:g} of {rate:g} Hz (the slower of controller and bridge)" if stack_fits() else
+        why = (f"the stack did not hold {rate:g} Hz ({short})" if stack_fits() else
                f"cfontsm check found no rate band this computer holds ({os.environ.get('CFONTSM_TEST_RATE_WHY')})")
         rmse = [round(x, 1) for x in s.get("rmse_mrad", [])]
         pytest.skip(f"tracking not judged: {why}; {_seen(s)}; RMSE {rmse or 'none'} mrad")
