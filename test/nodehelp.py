@@ -19,8 +19,7 @@ def stack_rate() -> float:
     stacks ran at 460-750 Hz and faulted. When no rate fits, the
     lowest band with gains of its own, 250 Hz (the summary line says why): below it the tests'
     tracking bounds, set for the gains, are not theirs to meet (at 100 Hz, on the 250 Hz gains,
-    the sim stack tracked at 39 mrad against its 20). A test that finds the stack not holding
-    it lowers it (:func:`lower_stack_rate`)."""
+    the sim stack tracked at 39 mrad against its 20)."""
     if "CFONTSM_TEST_RATE" not in os.environ:
         from cfontsm_ros.tools.check import check
         result = check(1000.0, 0.5, "cfontsm", seconds=2.0, can="mit")
@@ -38,23 +37,6 @@ def stack_fits() -> bool:
     lowest band only because nothing fitted); True when CFONTSM_TEST_RATE was chosen."""
     stack_rate()
     return os.environ.get("CFONTSM_TEST_RATE_FITS", "1") == "1"
-
-
-def lower_stack_rate(short: str, who: str) -> float | None:
-    """After a run of the stack at :func:`stack_rate` that did not hold it (``short`` says how:
-    under 95 % of the rate, or over 1 % of the controller's ticks longer than a period; the check
-    leaves out the controller's other topics and the demo's observer, and its probe is short, so
-    on a slow or busy day it can pass a rate the stack then does not hold):
-    the next band below, for this test and the ones after it, with the reason added to the
-    summary line; None at the lowest band (the caller's run then stands)."""
-    rate = stack_rate()
-    lower = max((r for r in RATES if r < rate), default=None)
-    if lower is None:
-        return None
-    os.environ["CFONTSM_TEST_RATE"] = f"{lower:g}"
-    os.environ["CFONTSM_TEST_RATE_WHY"] = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller") + \
-        f"; lowered to {lower:g} Hz by {who}: at {rate:g} Hz, {short}"
-    return lower
 
 
 def rate_args(node: str = "") -> list:

@@ -5,8 +5,9 @@ import json
 import os
 
 import pytest
-from nodehelp import lower_stack_rate, stack_fits, stack_rate
+from nodehelp import stack_fits
 
+from cfontsm_ros.runtime.capacity import RATES
 from cfontsm_ros.tools.demo import MIN_RATE_SHARE, demo, loop_failures
 
 pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
@@ -35,27 +36,25 @@ def _short(s: dict, rate: float) -> str:
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_whole_stack_tracks_the_reference(protocol):
-    # At the rate this computer holds now (stack_rate). 0.5 s allowed for a stalled process
-    # (state, feedback and command timeouts), as in test_soak: the test is about tracking;
-    # stalls and their faults are test_bridge's and the fault matrix's.
-    rate = stack_rate()
+    # At the lowest band, 250 Hz, where the process tests that are not about the CAN stacks run
+    # at the highest band the check passes (stack_rate): the emulated stacks are the heaviest
+    # work here (controller, bridge, drive emulator and the demo's observer, all Python), and at
+    # 500 Hz on a 2-core machine, idle and with the rate held, they tracked at 13-61 mrad against
+    # 0.3-0.5 / 1.4-1.7 offline (nominal, 1-3 periods of delay; docs/capacity.md). 0.5 s allowed
+    # for a stalled process (state, feedback and command timeouts), as in test_soak: the test is
+    # about tracking; stalls and their faults are test_bridge's and the fault matrix's.
+    rate = min(RATES)
     s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
-    # the premise, measured: the stack held the rate, controller and bridge (a loop short of it
-    # tracks on late, irregular samples, which is not this test's subject); if not, once more a
-    # band lower
-    if (short := _short(s, rate)) and (lower := lower_stack_rate(short, f"test_whole_stack[{protocol}]")):
-        print(f"{rate:g} Hz not held ({short}; {_seen(s)}): again at {lower:g} Hz")
-        rate = lower
-        s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["bridge_diagnostics"]["mode"] == "running", _seen(s)
     short = _short(s, rate)
     if not stack_fits() or short:
-        # The premise not met: no band fits this computer now, or the stack did not hold this
-        # one. Then it tracks on late, irregular samples (on a busy 2-core machine at 250 Hz:
-        # 9-81 mrad, once in three runs over the following-error limit), which is not the law's
-        # tracking this test judges. What still holds: the bridge ran (above), and the
-        # controller ran or its following-error limit stopped it.
+        # The premise not met: no band fits this computer now, or the stack did not hold 250 Hz
+        # (the demo's verdict on the controller's loop, and the bridge's rate). Then it tracks on
+        # late, irregular samples (on a busy 2-core machine: 9-81 mrad, once in three runs over
+        # the following-error limit), which is not the law's tracking this test judges. What
+        # still holds: the bridge ran (above), and the controller ran or its following-error
+        # limit stopped it.
         c = s["controller_diagnostics"]
         assert c["mode"] == "running" or c.get("cause", "").startswith("tracking error"), _seen(s)
         why = (f"the stack did not hold {rate:g} Hz ({short})" if stack_fits() else
