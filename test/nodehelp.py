@@ -25,18 +25,10 @@ def stack_rate() -> float:
         result = check(1000.0, 0.5, "cfontsm", seconds=2.0, can="mit")
         r = result["recommended"]
         os.environ["CFONTSM_TEST_RATE"] = f"{r['rate_hz'] if r else min(RATES):g}"
-        os.environ["CFONTSM_TEST_RATE_FITS"] = "1" if r else "0"
         os.environ["CFONTSM_TEST_RATE_WHY"] = "; ".join(
             f"{e['probe']['rate_hz']:g} Hz: {'fits' if e['fits'] else ', '.join(e['why'])}" for e in result["probes"]) \
             + ("" if r else "; none fits: the lowest band with gains")
     return float(os.environ["CFONTSM_TEST_RATE"])
-
-
-def stack_fits() -> bool:
-    """Whether the check found a rate band this computer holds (False: :func:`stack_rate` is the
-    lowest band only because nothing fitted); True when CFONTSM_TEST_RATE was chosen."""
-    stack_rate()
-    return os.environ.get("CFONTSM_TEST_RATE_FITS", "1") == "1"
 
 
 def rate_args(node: str = "") -> list:

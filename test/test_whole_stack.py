@@ -5,7 +5,6 @@ import json
 import os
 
 import pytest
-from nodehelp import stack_fits
 
 from cfontsm_ros.runtime.capacity import RATES
 from cfontsm_ros.tools.demo import MIN_RATE_SHARE, demo, loop_failures
@@ -36,31 +35,29 @@ def _short(s: dict, rate: float) -> str:
 
 @pytest.mark.parametrize("protocol", PROTOCOLS)
 def test_whole_stack_tracks_the_reference(protocol):
-    # At the lowest band, 250 Hz, where the process tests that are not about the CAN stacks run
-    # at the highest band the check passes (stack_rate): the emulated stacks are the heaviest
-    # work here (controller, bridge, drive emulator and the demo's observer, all Python), and at
-    # 500 Hz on a 2-core machine, idle and with the rate held, they tracked at 13-61 mrad against
-    # 0.3-0.5 / 1.4-1.7 offline (nominal, 1-3 periods of delay; docs/capacity.md). 0.5 s allowed
-    # for a stalled process (state, feedback and command timeouts), as in test_soak: the test is
-    # about tracking; stalls and their faults are test_bridge's and the fault matrix's.
+    # At the lowest band, 250 Hz, whichever band the check passed for the other process tests
+    # (stack_rate), and judged on this run's own rates, not on the check's short probe. The
+    # emulated stacks are the heaviest work here (controller, bridge, drive emulator and the
+    # demo's observer, all Python): at 500 Hz on a 2-core machine, idle and with the rate held,
+    # they tracked at 13-61 mrad against 0.3-0.5 / 1.4-1.7 offline (nominal, 1-3 periods of
+    # delay; docs/capacity.md). 0.5 s allowed for a stalled process (state, feedback and command
+    # timeouts), as in test_soak: the test is about tracking; stalls and their faults are
+    # test_bridge's and the fault matrix's.
     rate = min(RATES)
     s = demo(duration=8.0, plot_dir=None, emulate=protocol, state_timeout=0.5, rate_hz=rate)
     assert s["exit_codes"] == {"controller": 0, "emulated_arm": 0}
     assert s["bridge_diagnostics"]["mode"] == "running", _seen(s)
-    short = _short(s, rate)
-    if not stack_fits() or short:
-        # The premise not met: no band fits this computer now, or the stack did not hold 250 Hz
-        # (the demo's verdict on the controller's loop, and the bridge's rate). Then it tracks on
-        # late, irregular samples (on a busy 2-core machine: 9-81 mrad, once in three runs over
-        # the following-error limit), which is not the law's tracking this test judges. What
-        # still holds: the bridge ran (above), and the controller ran or its following-error
-        # limit stopped it.
+    if short := _short(s, rate):
+        # The premise not met: the stack did not hold 250 Hz (the demo's verdict on the
+        # controller's loop, and the bridge's rate). Then it tracks on late, irregular samples (on
+        # a busy 2-core machine: 9-81 mrad, once in three runs over the following-error limit),
+        # which is not the law's tracking this test judges. What still holds: the bridge ran
+        # (above), and the controller ran or its following-error limit stopped it.
         c = s["controller_diagnostics"]
         assert c["mode"] == "running" or c.get("cause", "").startswith("tracking error"), _seen(s)
-        why = (f"the stack did not hold {rate:g} Hz ({short})" if stack_fits() else
-               f"cfontsm check found no rate band this computer holds ({os.environ.get('CFONTSM_TEST_RATE_WHY')})")
         rmse = [round(x, 1) for x in s.get("rmse_mrad", [])]
-        pytest.skip(f"tracking not judged: {why}; {_seen(s)}; RMSE {rmse or 'none'} mrad")
+        pytest.skip(f"tracking not judged: the stack did not hold {rate:g} Hz ({short}); {_seen(s)}; "
+                    f"RMSE {rmse or 'none'} mrad")
     assert s["controller_diagnostics"]["mode"] == "running", _seen(s)
     assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], _seen(s))   # the reference swings +-0.5 rad
     # the loop's rate by the controller's own count; the recorder (best effort, depth 1, three
