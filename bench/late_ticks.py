@@ -17,6 +17,7 @@ import argparse
 import numpy as np
 
 from cfontsm_ros.offline.scenario import Scenario
+from cfontsm_ros.offline.sim import rmse
 
 
 def run(sc: Scenario, kind: str, late_share: float, catch_up: bool, seconds: float, seed: int) -> np.ndarray:
@@ -39,8 +40,7 @@ def run(sc: Scenario, kind: str, late_share: float, catch_up: bool, seconds: flo
             k += 1
             if k * dt > seconds / 2:
                 errors.append(np.array(ref.at(k * dt)[0]) - plant.q)
-    e = np.array(errors)
-    return np.sqrt((e ** 2).mean(axis=0)) * 1e3
+    return rmse(np.array(errors)) * 1e3
 
 
 def main():

@@ -29,6 +29,7 @@ from dataclasses import replace
 import numpy as np
 
 from cfontsm_ros.offline.scenario import Scenario
+from cfontsm_ros.offline.sim import rmse
 
 WAYS = ("as is", "predicted", "at the sample")
 
@@ -68,8 +69,7 @@ def run(sc: Scenario, kind: str, gains: list, way: str, share: float, max_age: i
         plant.step(u, dt)
         if (k + 1) * dt > seconds / 2:
             errors.append(np.array(ref.at((k + 1) * dt)[0]) - plant.q)
-    e = np.array(errors)
-    return np.sqrt((e ** 2).mean(axis=0)) * 1e3
+    return rmse(np.array(errors)) * 1e3
 
 
 def main():
@@ -87,9 +87,9 @@ def main():
     sc = Scenario.load(args.scenario).at_rate(args.rate)
     if args.tde_torque:
         sc = replace(sc, sensors={**sc.sensors, "tde_torque": args.tde_torque})
-    print(f"{args.controller} on {args.scenario} at {args.rate:g} Hz, TDE on the {'effort' if sc.tde_effort else 'command'},"
-          f" {args.seconds:g} s, a late sample 1-"
-          f"{args.max_age} periods late; RMSE joint 1 / 2 over the second half (mrad), mean of {args.seeds} seeds")
+    tde = "effort" if sc.tde_effort else "command"
+    print(f"{args.controller} on {args.scenario} at {args.rate:g} Hz, TDE on the {tde}, {args.seconds:g} s, a late "
+          f"sample 1-{args.max_age} periods late; RMSE joint 1 / 2 over the second half (mrad), mean of {args.seeds} seeds")
     print(f"  {'late share':>10}" + "".join(f"{w:>18}" for w in WAYS) + "   ratios to 'as is'")
     for share in (float(x) for x in args.shares.split(",")):
         r = {w: np.mean([run(sc, args.controller, args.gains, w, share, args.max_age, args.seconds, s)
