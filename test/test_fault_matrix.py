@@ -146,13 +146,17 @@ def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
         assert "two commanders" in d["command"] or d["command"].startswith(foreign), d
     finally:
         rec.node.destroy_publisher(intruder)
-    d = diag(rec)
-    if d["mode"] == "fault":  # the arm fell while it got no torque: the following error
-        assert "tracking error" in d["cause"], d
-        enable(rec)
-    rec.spin_for(1.0)
-    rec.decode()
-    assert rec.applied != [0.0, 0.0]            # the controller's torque applies again
+    # the controller's torque applies again. The arm falls while it gets none, and the
+    # following error may fault the controller at any time until then, even after a status
+    # said running: each status until the torque applies is read, and a fault is reset
+    end, seen = time.monotonic() + 10.0, []
+    while rec.decode() and rec.applied == [0.0, 0.0]:
+        assert time.monotonic() < end, f"no torque applied 10 s after the intruder left: {seen}"
+        d = diag(rec)
+        seen.append((d["mode"], d.get("cause"), rec.diagnostics.get("sim_plant: plant", {}).get("command")))
+        if d["mode"] == "fault":
+            assert "tracking error" in d["cause"], d
+            enable(rec)
 
 
 def test_burst_of_parameter_sets_while_running(rec, nodes):
