@@ -14,6 +14,7 @@ import time
 import pytest
 from _pytest.runner import runtestprotocol
 
+from cfontsm_ros.runtime.capacity import RATES
 from cfontsm_ros.tools.processes import ros_env
 
 # Loopback, and a domain of this run's own for the tests' nodes and the nodes they start:
@@ -110,7 +111,8 @@ def pytest_runtest_protocol(item, nextitem):
 def pytest_terminal_summary(terminalreporter):
     if "CFONTSM_TEST_RATE" in os.environ:  # measured (or set) for this run's process tests
         why = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller")
-        terminalreporter.write_line(f"process tests ran the stack at {os.environ['CFONTSM_TEST_RATE']} Hz ({why})")
+        terminalreporter.write_line(f"process tests ran the stack at {os.environ['CFONTSM_TEST_RATE']} Hz, "
+                                    f"test_whole_stack at {min(RATES):g} Hz ({why})")
     for note in _HOST_NOTES:
         terminalreporter.write_line(f"host steal: {note}")
 

@@ -56,7 +56,7 @@ def test_whole_stack_tracks_the_reference(protocol):
         c = s["controller_diagnostics"]
         assert c["mode"] == "running" or c.get("cause", "").startswith("tracking error"), _seen(s)
         rmse = [round(x, 1) for x in s.get("rmse_mrad", [])]
-        pytest.skip(f"tracking not judged: the stack did not hold {rate:g} Hz ({short}); {_seen(s)}; "
+        pytest.skip(f"{protocol}: tracking not judged: the stack did not hold {rate:g} Hz ({short}); {_seen(s)}; "
                     f"RMSE {rmse or 'none'} mrad")
     assert s["controller_diagnostics"]["mode"] == "running", _seen(s)
     assert max(s["rmse_mrad"]) < 50.0, (s["rmse_mrad"], _seen(s))   # the reference swings +-0.5 rad
