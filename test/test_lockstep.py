@@ -10,7 +10,8 @@ from cfontsm_ros.offline.batch_control import BatchController
 from cfontsm_ros.offline.batch_plant import BatchActuator, BatchArm, BatchEncoder
 from cfontsm_ros.offline.compare import run_one
 from cfontsm_ros.offline.family import Family
-from cfontsm_ros.offline.lockstep import evaluate, simulate_columns
+from cfontsm_ros.offline.lockstep import batchable, evaluate, simulate_columns
+from cfontsm_ros.offline.scenario import Scenario
 from cfontsm_ros.plant import Actuator, Disturbance, Encoder
 from cfontsm_ros.plant.cable import reference_arm
 
@@ -162,3 +163,24 @@ def test_evaluate_over_two_workers_is_the_one_process_result():
     two = evaluate("fontsm_integral", sets, scs, workers=2)
     assert [[m["rmse"] for m in row] for row in one] == [[m["rmse"] for m in row] for row in two]
     assert one[0][0]["rmse"] != one[1][0]["rmse"]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_evaluate_runs_what_lockstep_does_not_model_as_the_scalar_run(workers):
+    """Motor-side feedback and the TDE on the applied torque are not in the lockstep form: those
+    scenarios are run by ``simulate`` (a tuning on them used to get the link-feedback figures),
+    beside the batched ones, in order."""
+    mf, mf_slow, link = (Scenario.load(n) for n in ("motor_feedback", "motor_feedback_slow", "nominal"))
+    effort = Scenario.load("nominal")
+    effort.sensors = {**effort.sensors, "tde_torque": "effort"}
+    scs = [mf, link, effort, mf_slow]
+    for sc in scs:
+        sc.duration, sc.metrics_window = 1.5, (0.5, 1.5)
+    assert [batchable(sc) for sc in scs] == [False, True, False, False]
+    sets = [{}, {"k1": [20.0, 20.0]}]
+    got = evaluate("cfontsm", sets, scs, workers=workers)
+    for g, row in zip(sets, got):
+        for sc, m in zip(scs, row):
+            assert m["rmse"] == pytest.approx(run_one(sc, "cfontsm", gains=g)[1]["rmse"], rel=1e-6, abs=1e-12), sc.name
+    with pytest.raises(ValueError, match="not modelled in lockstep"):
+        simulate_columns("cfontsm", [({}, mf)])

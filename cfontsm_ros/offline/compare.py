@@ -13,18 +13,8 @@ from ..control import CONTROLLERS
 from . import paired
 from .family import Family
 from .lockstep import evaluate
-from .metrics import metrics
-from .scenario import Scenario
-from .sim import Run, simulate
-
-
-def run_one(scenario: Scenario, kind: str, gain_files=(), gains=None, label="") -> tuple[Run, dict]:
-    ctrl = scenario.controller(kind, gain_files, gains)
-    plant = scenario.make_plant()
-    run = simulate(ctrl, plant, scenario.make_reference(), scenario.duration,
-                   scenario.dt, encoder=scenario.make_encoder(), actuator=scenario.make_actuator(),
-                   label=label, feedback=scenario.make_feedback(plant), tde_effort=scenario.tde_effort)
-    return run, metrics(run, scenario.metrics_window, scenario.dt)
+from .scenario import Scenario, run_one
+from .sim import Run
 
 
 def write_csv(path: Path, run: Run) -> None:

@@ -1,14 +1,17 @@
 """Many closed-loop runs at once: :func:`~cfontsm_ros.offline.sim.simulate` on B columns (a
 gain set and a scenario each) advanced in lockstep through numpy, over worker processes.
 
-One period, per column, as ``simulate`` does it: the encoder measures, the controller computes,
+One period, per column, as ``simulate`` does it for a scenario with link-side encoders and the
+TDE on the controller's own output (:func:`batchable`): the encoder measures, the controller computes,
 the actuator applies, the plant advances; the divergence check every 10 periods and a control
 error (a non-finite measurement or torque) stop a column, whose metrics are then those of the
 part before, as a scalar run's. The columns of one call share the period and the duration.
 
 On a few columns numpy's cost is its calls, not its arithmetic (about 0.3 ms a period whether
 B is 1 or 32), so wide batches pay: :func:`evaluate` puts every (gain set, scenario) pair of a
-call into one batch per worker. ``bench/family_speed.py`` measures it.
+call into one batch per worker. ``bench/family_speed.py`` measures it. A scenario this form
+does not model (motor-side feedback, the TDE on the applied torque) runs on its own through
+``simulate`` there.
 """
 
 from __future__ import annotations
@@ -22,8 +25,15 @@ import numpy as np
 from .batch_control import BatchController
 from .batch_plant import BatchActuator, BatchArm, BatchEncoder
 from .metrics import metrics
-from .scenario import Scenario
+from .scenario import Scenario, run_one
 from .sim import Run
+
+
+def batchable(sc: Scenario) -> bool:
+    """Whether :func:`simulate_columns` models ``sc``: the encoders on the links
+    (``sensors.feedback: link``) and the TDE on the controller's own output
+    (``sensors.tde_torque: command``)."""
+    return sc.sensors.get("feedback", "link") == "link" and not sc.tde_effort
 
 
 def simulate_columns(kind: str, columns: list[tuple[dict, Scenario]], gain_files=(),
@@ -31,6 +41,9 @@ def simulate_columns(kind: str, columns: list[tuple[dict, Scenario]], gain_files
     """Run ``kind`` with each column's gains (searched gains over the merge of
     :meth:`Scenario.controller`) on its scenario; return each column's :func:`metrics`."""
     scenarios = [sc for _, sc in columns]
+    if not all(batchable(sc) for sc in scenarios):
+        raise ValueError(f"not modelled in lockstep: {[sc.name for sc in scenarios if not batchable(sc)]} "
+                         "(motor-side feedback or the TDE on the applied torque): run them with simulate")
     dt, duration = scenarios[0].dt, scenarios[0].duration
     if any(sc.dt != dt or sc.duration != duration for sc in scenarios):
         raise ValueError("the scenarios of one batch must share dt and duration")
@@ -97,19 +110,23 @@ def evaluate(kind: str, gain_sets: list[dict], scenarios: list[Scenario], gain_f
     on every scenario: ``result[i][j]`` is gain set i on scenario j. The pairs are split in
     contiguous chunks over ``workers`` processes (default :func:`default_workers`; 1 = in this
     process), each chunk one lockstep batch (of at most :data:`MAX_COLUMNS`) per (dt, duration)
-    the scenarios have."""
+    the scenarios have; a pair whose scenario is not :func:`batchable` is a chunk of its own,
+    run by ``simulate``."""
     workers = default_workers() if workers is None else int(workers)
     columns = [(g, sc) for g in gain_sets for sc in scenarios]
     groups: dict = {}
-    for i, (_, sc) in enumerate(columns):
-        groups.setdefault((sc.dt, sc.duration), []).append(i)
     tasks = []
+    for i, (_, sc) in enumerate(columns):
+        if batchable(sc):
+            groups.setdefault((sc.dt, sc.duration), []).append(i)
+        else:
+            tasks.append([i])
     for idx in groups.values():
         per = min(MAX_COLUMNS, -(-len(idx) // max(1, min(workers, len(idx)))))
         tasks += [idx[i:i + per] for i in range(0, len(idx), per)]
     jobs = [(kind, [columns[i] for i in task], tuple(gain_files)) for task in tasks]
     if workers <= 1 or len(jobs) == 1:
-        results = [simulate_columns(*job) for job in jobs]
+        results = [_run_job(job) for job in jobs]
     else:
         results = list(_pool(workers).map(_run_job, jobs))
     flat = [None] * len(columns)
@@ -121,4 +138,8 @@ def evaluate(kind: str, gain_sets: list[dict], scenarios: list[Scenario], gain_f
 
 
 def _run_job(job):
+    kind, columns, gain_files = job
+    if len(columns) == 1 and not batchable(columns[0][1]):
+        gains, sc = columns[0]
+        return [run_one(sc, kind, gain_files, gains)[1]]
     return simulate_columns(*job)

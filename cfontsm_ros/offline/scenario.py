@@ -19,7 +19,8 @@ from ..control.link_estimate import LinkEstimator
 from ..control.trajectory import CsvTrajectory, MinimumJerk, Sinusoids
 from ..plant import Actuator, CableDrivenArm, CableParameters, Disturbance, Encoder, TwoLinkArm, changed
 from . import arm_model
-from .sim import MotorFeedback
+from .metrics import metrics
+from .sim import MotorFeedback, Run, simulate
 
 _KEYS = {"name", "description", "duration", "dt", "metrics_window", "plant", "disturbance",
          "reference", "sensors", "initial", "controllers"}
@@ -248,3 +249,14 @@ class Scenario:
             f = Path(r["file"])
             return CsvTrajectory(f if f.is_absolute() or self.path is None else self.path.parent / f)
         raise ValueError(f"reference type must be sinusoids, min_jerk or csv, got {kind!r}")
+
+
+def run_one(scenario: Scenario, kind: str, gain_files=(), gains=None, label="") -> tuple[Run, dict]:
+    """One closed-loop run of controller ``kind`` on ``scenario`` (gains merged as
+    :meth:`Scenario.controller` does), and its :func:`~cfontsm_ros.offline.metrics.metrics`."""
+    ctrl = scenario.controller(kind, gain_files, gains)
+    plant = scenario.make_plant()
+    run = simulate(ctrl, plant, scenario.make_reference(), scenario.duration,
+                   scenario.dt, encoder=scenario.make_encoder(), actuator=scenario.make_actuator(),
+                   label=label, feedback=scenario.make_feedback(plant), tde_effort=scenario.tde_effort)
+    return run, metrics(run, scenario.metrics_window, scenario.dt)
