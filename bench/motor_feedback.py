@@ -1,21 +1,23 @@
 """Benchmark: the emulated arm on motor encoders only, the link angle estimated by the bridge.
 
     python bench/motor_feedback.py [--runs 3] [--duration 20] [--protocol mit] [--link] [--priority 50]
-                                   [--state-timeout 0.05]
+                                   [--state-timeout 0.05] [--rate 500] [--params F]
 
-Runs ``cfontsm demo --emulate PROTOCOL --feedback motor`` (the controller with
-``config/motor_feedback.yaml``'s gains) ``--runs`` times, beside a ``recorder`` of the joint
-states, the reference and the emulator's ground truth (``drive_emulator/plant_state``, the
-plant's link angle at 100 Hz);
-with ``--link`` a ``--feedback link`` run (a joint encoder) after each, for comparison; with
-``--priority N`` the controller and the emulated arm run with ``thread_priority`` and
-``middleware_priority`` N (SCHED_FIFO, the checklist's step 6, for a computer other jobs share),
-and the recorder at a tenth of N, so that it keeps up with the 1 kHz topics; ``--state-timeout``
-is the demo's (the controller's, the bridge's feedback and command timeouts). Per
-run: whether it ended running, the controller's rate and overruns, the load average over the
-run (the machine is shared), the tracking RMSE of the true link angle against the reference
-(mrad, after the first 5 s), the demo's own RMSE (of what the controller saw: the estimate),
-and the estimate's RMS error against the truth. Prints one line per run.
+Runs ``cfontsm demo --emulate PROTOCOL --feedback motor`` (the controller with the
+motor-feedback gains of its rate band: ``config/motor_feedback.yaml`` at 1 kHz) ``--runs``
+times, beside a ``recorder`` of the joint states, the reference and the emulator's ground
+truth (``drive_emulator/plant_state``, the plant's link angle at 100 Hz); with ``--link`` a
+``--feedback link`` run (a joint encoder) after each, for comparison; with ``--priority N`` the
+controller and the emulated arm run with ``thread_priority`` and ``middleware_priority`` N
+(SCHED_FIFO, the checklist's step 6, for a computer other jobs share), and the recorder at a
+tenth of N, so that it keeps up with the 1 kHz topics; ``--state-timeout`` is the demo's (the
+controller's, the bridge's feedback and command timeouts); ``--rate`` the controller's and the
+bridge's (default: the config's, 1 kHz); ``--params`` a controller parameter file over those
+gains (another gain set to compare). Per run: whether it ended running, the controller's
+rate and overruns, the load average over the run (the machine is shared), the tracking RMSE of
+the true link angle against the reference (mrad, after the first 5 s), the demo's own RMSE (of
+what the controller saw: the estimate), and the estimate's RMS error against the truth. Prints
+one line per run.
 """
 
 from __future__ import annotations
@@ -78,7 +80,8 @@ def truth_figures(bag, t_from: float = 5.0, gap: float = 0.01) -> dict:
             "estimate_rms_error_mrad": (1e3 * np.sqrt(np.mean(e_est**2, axis=0))).tolist(), "truth_samples": len(t)}
 
 
-def one(protocol: str, feedback: str, duration: float, out: Path, k: int, priority: int, timeout: float) -> dict:
+def one(protocol: str, feedback: str, duration: float, out: Path, k: int, priority: int, timeout: float,
+        rate: float | None = None, extra=()) -> dict:
     bag = out / f"{feedback}_{k}"
     params = []
     if priority:
@@ -90,8 +93,8 @@ def one(protocol: str, feedback: str, duration: float, out: Path, k: int, priori
                                              f"thread_priority:={low}", f"middleware_priority:={low}"])
     load0 = os.getloadavg()[0]
     try:
-        s = demo(duration, plot_dir=None, controller_params=params, state_timeout=timeout, emulate=protocol,
-                 feedback=feedback, arm_params=params)
+        s = demo(duration, plot_dir=None, controller_params=[*params, *extra], state_timeout=timeout, emulate=protocol,
+                 feedback=feedback, arm_params=params, rate_hz=rate)
     finally:
         stop_node(recorder)
     s["load"] = (load0 + os.getloadavg()[0]) / 2
@@ -117,12 +120,15 @@ def main() -> int:
     p.add_argument("--link", action="store_true", help="a --feedback link run after each, for comparison")
     p.add_argument("--priority", type=int, default=0, help="SCHED_FIFO priority of the loops (default 0: normal)")
     p.add_argument("--state-timeout", type=float, default=0.05, help="s, the demo's (default 0.05)")
+    p.add_argument("--rate", type=float, default=None, help="Hz, the controller's and the bridge's (default: the config's)")
+    p.add_argument("--params", action="append", default=[], help="a controller parameter file over the gains (repeatable)")
     args = p.parse_args()
     out = Path(tempfile.mkdtemp(prefix="motor_feedback_"))
     failed = 0
     for k in range(1, args.runs + 1):
         for feedback in ("motor", "link") if args.link else ("motor",):
-            s = one(args.protocol, feedback, args.duration, out, k, args.priority, args.state_timeout)
+            s = one(args.protocol, feedback, args.duration, out, k, args.priority, args.state_timeout, args.rate,
+                    args.params)
             failed += not s["ok"]
             print(line(k, feedback, s), flush=True)
     print(f"bags in {out}")

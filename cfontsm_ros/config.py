@@ -74,6 +74,17 @@ def gains_file(kind: str, rate_hz: float = 1000.0) -> Path:
     return d / f"{kind}.yaml" if band == RATE_BANDS[0] else d / f"{band:g}hz" / f"{kind}.yaml"
 
 
+def motor_feedback_file(rate_hz: float = 1000.0) -> Path:
+    """The shipped ``cfontsm`` gains for an arm whose drives measure the motors only (the
+    bridge's ``feedback: motor``) at ``rate_hz``: ``config/gains/<band>hz/motor_feedback.yaml``
+    where its band has one (500 Hz), else ``config/motor_feedback.yaml`` (1 kHz's, and 250 Hz's:
+    the gains tuned at 250 Hz did worse on the test family, docs/identification.md). A
+    parameter file to pass after the band's own gains."""
+    band = rate_band(rate_hz)
+    own = config_dir() / "gains" / f"{band:g}hz" / "motor_feedback.yaml"
+    return own if band != RATE_BANDS[0] and own.is_file() else config_dir() / "motor_feedback.yaml"
+
+
 def controller_gains(kind: str, files=(), rate_hz: float = 1000.0) -> dict:
     """Gains of controller ``kind``: the shipped ones for the rate band of ``rate_hz``
     (:func:`gains_file`), then each of ``files`` (parameter files; those without a block for

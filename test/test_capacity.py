@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from cfontsm_ros.config import RATE_BANDS, gains_file, rate_band
+from cfontsm_ros.config import RATE_BANDS, gains_file, load_parameters, motor_feedback_file, rate_band
 from cfontsm_ros.control import CONTROLLERS
 from cfontsm_ros.runtime.capacity import Probe, candidate_rates, judge
 
@@ -56,6 +56,25 @@ def test_every_rate_band_has_gains_for_every_controller():
     for band in RATE_BANDS:
         for kind in CONTROLLERS:
             assert gains_file(kind, band).is_file(), (kind, band)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("rate", RATE_BANDS)
+def test_each_band_has_motor_feedback_gains_that_track_at_its_rate(rate):
+    """``motor_feedback_file`` of each band (what ``cfontsm demo --feedback motor`` passes; 500 Hz
+    has its own, 250 Hz takes 1 kHz's) holds cfontsm gains that track the ``motor_feedback``
+    scenario (motor encoders only, the link angle estimated, 3 periods of delay) run at that
+    rate: 10 s, scored over the last 5 s, no divergence and under 10 mrad on both joints (20 at
+    250 Hz, where 3 periods are 12 ms; measured 4.4 / 1.2 at 1 kHz, 5.6 / 1.8 at 500, 14.2 / 7.6 at 250)."""
+    from cfontsm_ros.offline.compare import run_one
+    from cfontsm_ros.offline.scenario import Scenario
+    f = motor_feedback_file(rate)
+    assert f.parent.name == {1000.0: "config", 500.0: "500hz", 250.0: "config"}[rate], f
+    assert f.is_file() and load_parameters(f, "controller")["cfontsm"], f
+    sc = Scenario.load("motor_feedback").at_rate(rate)
+    sc.duration, sc.metrics_window = 10.0, (5.0, 10.0)
+    m = run_one(sc, "cfontsm", [f])[1]
+    assert not m["diverged"] and max(m["rmse"]) < (20e-3 if rate == 250.0 else 10e-3), (f, m["rmse"], m["reason"])
 
 
 @pytest.mark.slow

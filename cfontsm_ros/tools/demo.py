@@ -8,9 +8,9 @@ import os
 import sys
 from pathlib import Path
 
-from ..config import config_dir
+from ..config import config_dir, motor_feedback_file
 from ..records.analysis import analyse, plot_analysis
-from .check import auto_rate
+from .check import auto_rate, configured
 from .observer import PLANT_STATUS, Observer, enable_nodes
 from .processes import check_alive, ros_env, stall_args, start_node, stop_node
 
@@ -30,8 +30,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
     """Run controller + sim_plant, or with ``emulate`` (mit | cia402) controller +
     emulated_arm (bridge + drive_emulator on a virtual CAN bus), and measure them from the
     topics. ``feedback``: what the emulated drives' encoders see (link, motor or both; with motor the
-    bridge estimates the link angle and the controller takes ``config/motor_feedback.yaml``'s
-    gains, before ``controller_params``); ``rate_hz``
+    bridge estimates the link angle and the controller takes the motor-feedback gains of its
+    rate band, :func:`~cfontsm_ros.config.motor_feedback_file`, before ``controller_params``); ``rate_hz``
     overrides the controller's and the bridge's rate; ``record``: a bag directory for the run's
     topics (the ``recorder`` node)."""
     if not duration > 0:
@@ -52,8 +52,9 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
         plant = [f"command_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
         procs, names = [start_node("sim_plant", [cfg / "sim_plant.yaml"], plant)], ["sim_plant"]
     extra = [f"state_timeout:={state_timeout}"] + ([f"rate_hz:={float(rate_hz)}"] if rate_hz else [])
-    if emulate and feedback == "motor":
-        controller_params = [cfg / "motor_feedback.yaml", *controller_params]
+    if emulate and feedback == "motor":  # the motor-feedback gains of the loop's rate band
+        rate = float(rate_hz) if rate_hz else configured(controller_params)[0]
+        controller_params = [motor_feedback_file(rate), *controller_params]
     if controller_type:
         extra.append(f"controller_type:={controller_type}")
     procs.insert(0, start_node("controller", [cfg / "controller.yaml", *controller_params], extra))
