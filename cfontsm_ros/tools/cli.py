@@ -248,7 +248,7 @@ def main(argv=None) -> int:
     d.add_argument("--feedback", choices=["link", "motor", "both"], default="link",
                    help="with --emulate: the drives' encoders see the link (dual loop, default), the motor (the"
                         " bridge estimates the link angle; the controller takes the motor-feedback gains of its rate"
-                        " band: config/motor_feedback.yaml at 1 kHz, config/gains/<R>hz/motor_feedback.yaml else)"
+                        " band: config/gains/500hz/motor_feedback.yaml at 500 Hz, config/motor_feedback.yaml else)"
                         " or both (cia402: a link encoder beside the motor's)")
     d.add_argument("--rate", default="auto", type=_rate_or_auto,
                    help="controller (and plant or bridge) rate, Hz; auto (default): the highest of the config's and"
