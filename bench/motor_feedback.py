@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 from rosbags.rosbag2 import Reader
 
+from cfontsm_ros.offline.sim import rmse
 from cfontsm_ros.records.bag_writer import TYPESTORE
 from cfontsm_ros.tools.demo import demo
 from cfontsm_ros.tools.processes import start_node, stop_node
@@ -76,8 +77,8 @@ def truth_figures(bag, t_from: float = 5.0, gap: float = 0.01) -> dict:
 
     e_track = at(t_ref, q_ref) - q_true[sel]
     e_est = at(t_js, q_js) - q_true[sel]
-    return {"true_rmse_mrad": (1e3 * np.sqrt(np.mean(e_track**2, axis=0))).tolist(),
-            "estimate_rms_error_mrad": (1e3 * np.sqrt(np.mean(e_est**2, axis=0))).tolist(), "truth_samples": len(t)}
+    return {"true_rmse_mrad": (1e3 * rmse(e_track)).tolist(), "estimate_rms_error_mrad": (1e3 * rmse(e_est)).tolist(),
+            "truth_samples": len(t)}
 
 
 def one(protocol: str, feedback: str, duration: float, out: Path, k: int, priority: int, timeout: float,

@@ -80,9 +80,8 @@ def motor_feedback_file(rate_hz: float = 1000.0) -> Path:
     where its band has one (500 Hz), else ``config/motor_feedback.yaml`` (1 kHz's, and 250 Hz's:
     the gains tuned at 250 Hz did worse on the test family, docs/identification.md). A
     parameter file to pass after the band's own gains."""
-    band = rate_band(rate_hz)
-    own = config_dir() / "gains" / f"{band:g}hz" / "motor_feedback.yaml"
-    return own if band != RATE_BANDS[0] and own.is_file() else config_dir() / "motor_feedback.yaml"
+    own = gains_file("motor_feedback", rate_hz)  # beside the band's controllers; none at 1 kHz
+    return own if own.is_file() else config_dir() / "motor_feedback.yaml"
 
 
 def controller_gains(kind: str, files=(), rate_hz: float = 1000.0) -> dict:
