@@ -108,6 +108,16 @@ def pytest_runtest_protocol(item, nextitem):
     return True
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _measure_stack_rate(request):
+    """Measure :func:`nodehelp.stack_rate` before the first test, when the run has process tests:
+    later, a module's own publishers on motor_torque_cmd (test_bridge_nodes') would be a second
+    commander of the check's bridge, which then faults and fits no rate."""
+    if any("process" in item.keywords for item in request.session.items):
+        from nodehelp import stack_rate
+        stack_rate()
+
+
 def pytest_terminal_summary(terminalreporter):
     if "CFONTSM_TEST_RATE" in os.environ:  # measured (or set) for this run's process tests
         why = os.environ.get("CFONTSM_TEST_RATE_WHY", "set by the caller")

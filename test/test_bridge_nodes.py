@@ -17,7 +17,7 @@ import pytest
 from nodehelp import rate_args
 
 from cfontsm_ros.config import config_dir
-from cfontsm_ros.tools.observer import Observer
+from cfontsm_ros.tools.observer import Observer, enable_nodes
 from cfontsm_ros.tools.processes import ros_env, start_hardware, stop_node
 
 pytestmark = [pytest.mark.ros, pytest.mark.can]
@@ -87,15 +87,39 @@ def wait_joint_states(rec, n=50, timeout=30.0):
     assert rec.spin_for(timeout, until=lambda: len(rec.raw["joint_states"]) > n), "no joint_states from the bridge"
 
 
-def enable_bridge(rec, tries=3):
+def enable_bridge(rec):
     """Enable the bridge. A relay stall before it (no feedback or no heartbeat for the slack
     above) latches a fault that refuses the enable: reset it and try again, as an operator would."""
-    for _ in range(tries):
-        ok, why = rec.enable(True, node="bridge")
-        if ok or not any(k in why for k in ("no feedback", "no heartbeat")):
-            break
-        rec.call("bridge/reset_fault", rec.Trigger, rec.Trigger.Request())
-    assert ok, why
+    enable_nodes(rec, ["bridge"], tries=3, started=True)
+
+
+def test_enable_nodes_resets_only_a_stall_fault_of_a_bridge_it_started(capsys):
+    class Rec:  # answers as the bridge does: refused in fault until reset_fault
+        def __init__(self, cause):
+            self.cause, self.calls = cause, []
+
+        def enable(self, on, node, timeout):
+            self.calls.append("enable")
+            return (False, f"in fault ({self.cause}): call reset_fault first") if self.cause else (True, "enabling")
+
+        def call(self, service, srv_type, request, timeout):
+            self.calls.append(service)
+            self.cause = ""
+            return True, "cleared"
+
+        def spin_for(self, seconds, until=None):
+            return False
+
+    r = Rec("drive 1: no heartbeat for 502 ms")
+    enable_nodes(r, ["bridge"], started=True)
+    assert r.calls == ["enable", "bridge/reset_fault", "enable"]
+    assert "no heartbeat for 502 ms" in capsys.readouterr().err
+    for cause, started in (("drive 1: no heartbeat for 502 ms", False), ("two commanders on motor_torque_cmd", True),
+                           ("drive 2: EMCY 0x2310 (over current)", True)):
+        r = Rec(cause)
+        with pytest.raises(RuntimeError, match=re.escape(cause)):
+            enable_nodes(r, ["bridge"], tries=3, started=started)
+        assert "bridge/reset_fault" not in r.calls, cause
 
 
 def hold_torque(rec, tau, seconds, **kw):

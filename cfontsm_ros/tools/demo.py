@@ -72,7 +72,8 @@ def demo(duration: float = 20.0, json_path=None, plot_dir="demo_out", controller
             check_alive(names, procs)
             raise RuntimeError(f"no joint_states from {names[1]} within 30 s")
         enable_nodes(rec, ["bridge", "controller"] if emulate else ["controller"],
-                     check=lambda: check_alive(names, procs), heard_by=PLANT_STATUS["can" if emulate else "sim"])
+                     check=lambda: check_alive(names, procs), heard_by=PLANT_STATUS["can" if emulate else "sim"],
+                     started=True)
         rec.decode()
         for v in rec.data.values():
             v.clear()

@@ -107,7 +107,7 @@ def excite(target: str, record, bounds: excitation.Bounds, torque_limit, duratio
             check_alive(names, procs)
             raise RuntimeError("the recorder did not subscribe within 20 s")
         enable_nodes(rec, ["controller"] if target == "sim" else ["bridge", "controller"],
-                     check=lambda: check_alive(names, procs), heard_by=status)
+                     check=lambda: check_alive(names, procs), heard_by=status, started=target in ("mit", "cia402"))
         print(f"exciting for {duration:g} s (domain {os.environ['ROS_DOMAIN_ID']}), recording into {record}",
               file=sys.stderr)
         for k in range(int(duration)):

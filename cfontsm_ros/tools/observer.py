@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import time
 
 from ..runtime.commanders import CALL_AGAIN
@@ -124,6 +125,7 @@ class Observer:
         self.rclpy.try_shutdown()
 
 
+STALLS = ("no feedback", "no heartbeat")  # the bridge's fault causes of a stalled peer
 PLANT_STATUS = {"sim": "sim_plant: plant", "can": "bridge: bus"}  # what takes the commands, per stack
 
 
@@ -142,20 +144,31 @@ def wait_heard(rec: Observer, status: str, timeout: float = 30.0, check=lambda: 
                        f"({rec.diagnostics.get(status, {}).get('command', 'no diagnostics')})")
 
 
-def enable_nodes(rec: Observer, nodes, tries: int = 20, check=lambda: None, heard_by: str | None = None) -> None:
+def enable_nodes(rec: Observer, nodes, tries: int = 20, check=lambda: None, heard_by: str | None = None,
+                 started: bool = False) -> None:
     """Call ``<node>/enable`` for each node in order, retrying: a node may not have matched
     its inputs yet. ``check`` runs before each try (raise to give up). With ``heard_by``, the
-    controller is enabled only once that status says its commands arrive (:func:`wait_heard`)."""
+    controller is enabled only once that status says its commands arrive (:func:`wait_heard`).
+    With ``started`` (the caller started the bridge and drives itself, just now), a stall fault
+    the bridge latched before its first enable (no feedback or no heartbeat for its timeout, as
+    when the processes start on a busy machine) is reset, at most twice, and printed: it came
+    before any torque. Any other fault is left to the user, and so is every fault of a bridge
+    someone else started, which may be the arm's."""
     for node in nodes:
         if node == "controller" and heard_by:
             wait_heard(rec, heard_by, check=check)
+        resets = 2 if started and node == "bridge" else 0
         for _ in range(tries):
             check()
             ok, why = rec.enable(True, node=node, timeout=5.0)
             if ok:
                 break
+            if resets and why.startswith("in fault") and any(k in why for k in STALLS):
+                resets -= 1
+                print(f"{node} faulted before its first enable, resetting: {why}", file=sys.stderr)
+                from std_srvs.srv import Trigger
+                rec.call(f"{node}/reset_fault", Trigger, Trigger.Request(), timeout=5.0)
+                continue
             rec.spin_for(0.5)
         else:
             raise RuntimeError(f"{node} did not enable: {why}")
-
-
