@@ -82,7 +82,7 @@ def main():
     p.add_argument("--seeds", type=int, default=3)
     p.add_argument("--shares", default="0,0.1,0.3")
     p.add_argument("--max-age", type=int, default=4, help="periods")
-    p.add_argument("--tde-torque", choices=("effort", "command"), help="over the scenario's (the node's default: effort)")
+    p.add_argument("--tde-torque", choices=("effort", "command"), help="over the scenario's (the node's default: command)")
     args = p.parse_args()
     sc = Scenario.load(args.scenario).at_rate(args.rate)
     if args.tde_torque:

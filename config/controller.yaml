@@ -8,7 +8,8 @@ controller:
     rate_hz: 1000.0              # steady wall timer
     state_timeout: 0.02          # s; an older joint state is a fault (zero torque)
     tracking_error_limit: 0.25   # rad; |q_d - q| over it is a fault (following error), 0 = none
-    tde_torque: effort           # effort (the joint state's) | command (this node's own output)
+    tde_torque: command          # command (this node's own output, as the paper's TDE and every shipped
+                                 # gain set but motor_feedback's) | effort (the joint state's)
     autostart: false             # else call ~/enable
     operators: [/cfontsm_demo, /_ros2cli_requester_std_srvs_SetBool, /_ros2cli_requester_std_srvs_Trigger]
                                  # who may call ~/enable (ros2 service call; fully qualified node names)

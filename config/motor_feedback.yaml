@@ -1,14 +1,15 @@
 # The cfontsm gains for an arm whose drives measure the motors only (MIT actuators; the
 # bridge's feedback: motor estimates the link angle): pass it to the controller as a second
 # --params-file (cfontsm demo --feedback motor does). Tuned on our arm for the worse of 3 and 5
-# periods from the sample to the torque, the TDE on the torque applied (the controller's
-# default tde_torque: effort), the link angle estimated at 50 Hz: on an arm of your own, tune
+# periods from the sample to the torque, the TDE on the torque applied (tde_torque:
+# effort, set below), the link angle estimated at 50 Hz: on an arm of your own, tune
 # on its model the same way (docs/identification.md).
 # Made by: cfontsm tune --controller cfontsm --scenario motor_feedback --scenario motor_feedback_slow --budget 150 --seed 1 --out config/motor_feedback.yaml
 # Tuned on motor_feedback, motor_feedback_slow (worst of them) with seed 1 and 150 evaluations: objective 0.009258 at the start -> 0.002328;
 # worst scenario: RMSE [0.0030509, 0.0015905] rad, chattering [0.526, 0.901] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
+    tde_torque: effort    # as tuned: the TDE on the torque applied (sensors.tde_torque)
     cfontsm:
       mbar: [0.00675078, 0.0131702]
       a1: [0.0622162, 0.0622162]

@@ -139,6 +139,23 @@ def short_scenario(path, **doc):
     return path
 
 
+def test_tune_writes_the_tde_torque_its_scenarios_had_and_refuses_a_mix(tmp_path, capsys):
+    """The gains hold with the TDE torque they were tuned with: the file sets the node's
+    ``tde_torque`` to it, and scenarios that differ in it are one error before any run."""
+    from cfontsm_ros.tools.cli import main
+    nominal = yaml.safe_load((config_dir() / "scenarios" / "nominal.yaml").read_text())["sensors"]
+    command, effort = short_scenario(tmp_path / "c.yaml"), short_scenario(
+        tmp_path / "e.yaml", sensors={**nominal, "tde_torque": "effort"})
+    for sc, tde in ((command, "command"), (effort, "effort")):
+        out = tmp_path / f"{tde}.yaml"
+        assert main(["tune", "--controller", "tdc_pd", "--scenario", str(sc), "--budget", "4", "--out", str(out)]) == 0
+        assert yaml.safe_load(out.read_text())["controller"]["ros__parameters"]["tde_torque"] == tde
+    capsys.readouterr()
+    assert main(["tune", "--controller", "tdc_pd", "--scenario", str(command), "--scenario", str(effort),
+                 "--budget", "4", "--out", str(tmp_path / "mix.yaml")]) == 2
+    assert "differ in sensors.tde_torque" in capsys.readouterr().err and not (tmp_path / "mix.yaml").exists()
+
+
 def test_compare_gains_file_wins_over_the_scenario_overrides(tmp_path):
     """As in tune, whose gains replace a scenario's: ``compare --gains tuned.yaml`` reproduces it."""
     from cfontsm_ros.tools.cli import main

@@ -100,7 +100,7 @@ def test_enable_while_running_keeps_the_law_as_it_is(controller):
     ({"effort": (0.0, -1e6)}, "effort -1000000.000 N m on joint2 over 2 x torque_limit 20 N m"),
 ])
 def test_an_implausible_velocity_or_effort_is_a_fault_not_a_torque(controller, glitch, cause):
-    node = running(controller)
+    node = running(controller, "tde_torque:=effort")  # the effort is checked where the TDE takes it
     assert run(node, 1, **glitch) == [[0.0, 0.0]]
     assert node.loop.mode.value == "fault" and cause in node.loop.cause, node.loop.cause
     assert run(node, 5) == [[0.0, 0.0]] * 5  # until ~/enable

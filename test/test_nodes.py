@@ -144,7 +144,7 @@ def test_running_refuses_a_b_change_and_faults_on_the_following_error(rec, nodes
     start_loop(rec, nodes)
     results, _ = set_params(rec, {"cfontsm.b2": [0.5, 0.5]})
     assert not results[0].successful and "'cfontsm.b2'" in results[0].reason, results[0].reason
-    results, _ = set_params(rec, {"tde_torque": "command"})
+    results, _ = set_params(rec, {"tde_torque": "effort"})
     assert results[0].successful, results[0].reason
     rec.spin_for(0.5)
     assert diag(rec)["mode"] == "running"

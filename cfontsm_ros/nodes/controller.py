@@ -66,9 +66,9 @@ class ControllerNode(Node):
         p("velocity_limit", 10.0, descriptor(
             "largest |dq| on any joint while running (measured, else from the positions), rad/s; 0 = none",
             0.0, 1000.0))
-        p("tde_torque", "effort", descriptor(
-            "torque the TDE takes as applied: effort (the joint state's, when it has one) or command "
-            "(this node's own clamped output)", constraints=f"one of {list(TDE_TORQUE)}"))
+        p("tde_torque", "command", descriptor(
+            "torque the TDE takes as applied: command (this node's own clamped output, as the shipped "
+            "gains were tuned) or effort (the joint state's, when it has one)", constraints=f"one of {list(TDE_TORQUE)}"))
         declare_loop_parameters(self)
         self.guard = Guard(self, declare_operators(self))
         p("autostart", False, descriptor("enable at start-up (else call ~/enable)", read_only=True))

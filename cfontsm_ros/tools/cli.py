@@ -123,9 +123,10 @@ def _compare(args) -> int:
     return 0
 
 
-def gains_file(r: dict, command: str, where: str, unit: str = "scenario") -> str:
+def gains_file(r: dict, command: str, where: str, unit: str = "scenario", tde_torque: str | None = None) -> str:
     """The parameter file ``cfontsm tune`` writes for its result ``r``: a header saying the
-    command, what it was tuned on and how, then every gain."""
+    command, what it was tuned on and how, then every gain; with ``tde_torque``, the node's
+    parameter of that name as the scenarios had it (the gains hold only with it)."""
     m, kind = r["metrics"], r["kind"]
     header = [
         f"# Gains of the {kind} controller (ROS 2 parameter file; --params-file).",
@@ -136,7 +137,7 @@ def gains_file(r: dict, command: str, where: str, unit: str = "scenario") -> str
         f" {[round(x, 3) for x in m['chattering']]} N m, saturated {m['time_saturated']} s.",
     ]
     gains = {k: [float(f"{x:.6g}") for x in v] for k, v in r["gains"].items()}
-    body = {"controller": {"ros__parameters": {kind: gains}}}
+    body = {"controller": {"ros__parameters": {**({"tde_torque": tde_torque} if tde_torque else {}), kind: gains}}}
     return "\n".join(header) + "\n" + yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
 
 
@@ -150,12 +151,15 @@ def _tune(args) -> int:
     _writable("--out", args.out)
     _writable("--json", args.json)
     on = families[0].scenarios() if families else scenarios
+    tde = {"effort" if s.tde_effort else "command" for s in on}
+    if len(tde) > 1:  # one gain file, one tde_torque for the node
+        raise ValueError("the scenarios differ in sensors.tde_torque: tune on scenarios of one kind")
     r = tune(args.controller, on, args.budget, args.seed, args.gains, optimizer=args.optimizer,
              family=bool(families), workers=args.workers)
     command = "cfontsm " + " ".join(shlex.quote(a) for a in args.argv)
     where = (f"family {families[0].name} ({families[0].plants} plants, mean + worst 20 %)" if families
              else f"{', '.join(s.name for s in scenarios)} (worst of them)")
-    Path(args.out).write_text(gains_file(r, command, where, "plant" if families else "scenario"))
+    Path(args.out).write_text(gains_file(r, command, where, "plant" if families else "scenario", tde.pop()))
     if args.json:
         Path(args.json).write_text(json.dumps({k: v for k, v in r.items() if k != "metrics"}, indent=2))
     if r["improved"]:

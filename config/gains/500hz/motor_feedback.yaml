@@ -7,6 +7,7 @@
 # worst scenario: RMSE [0.0024312, 0.0025726] rad, chattering [0.496, 0.511] N m, saturated [0.0, 0.0] s.
 controller:
   ros__parameters:
+    tde_torque: effort    # as tuned: the TDE on the torque applied (sensors.tde_torque)
     cfontsm:
       mbar: [0.0117283, 0.0135666]
       a1: [0.0577139, 0.0577139]
