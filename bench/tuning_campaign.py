@@ -3,11 +3,14 @@ optimiser and several seeds at one budget; raw results as JSON, then a report.
 
     python bench/tuning_campaign.py run [--family train] [--budget 150] [--seeds 1,2,3,4]
         [--optimizers sobol-nm,cma] [--controllers a,b] [--jobs 2] [--out results/campaign]
+        [--rate 500] [--start DIR]
     python bench/tuning_campaign.py report [--out results/campaign] [--json report.json]
 
 ``run`` writes one ``<optimizer>_<controller>_s<seed>.json`` per search (skipping those that
 exist, so an interrupted campaign resumes): the best gains, the score of every evaluation in
-order, the best gain set's per-plant metrics, wall and CPU seconds. ``--jobs`` searches run at
+order, the best gain set's per-plant metrics, wall and CPU seconds. ``--rate`` runs every plant
+at that control rate (its band's shipped gains, as ``cfontsm tune --rate``); ``--start DIR``
+starts each controller's searches from ``DIR/<controller>.yaml`` (as ``--gains``). ``--jobs`` searches run at
 once, one process each (every search evaluates in its own process: a single gain set on 16
 plants costs numpy calls, not arithmetic, so two searches use two cores better than one search
 split in two). Run it under ``nice``: it is hours of CPU.
@@ -40,13 +43,17 @@ from cfontsm_ros.offline.tune import tune
 
 
 def _job(args):
-    family, kind, optimizer, seed, budget, path = args
+    family, kind, optimizer, seed, budget, path, rate, start = args
     fam = Family.load(family)
+    if rate:
+        fam.base = fam.base.at_rate(rate)  # as cfontsm tune --rate
+    starts = [str(Path(start) / f"{kind}.yaml")] if start else []
     t0, c0 = time.perf_counter(), time.process_time()
-    r = tune(kind, fam.scenarios(), budget, seed, optimizer=optimizer, family=True, workers=1,
+    r = tune(kind, fam.scenarios(), budget, seed, starts, optimizer=optimizer, family=True, workers=1,
              label=f"{optimizer} s{seed} ")
     r.pop("metrics")
-    r.update(family=fam.name, budget=budget, wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0)
+    r.update(family=fam.name, budget=budget, rate_hz=rate, start=starts, wall_s=time.perf_counter() - t0,
+             cpu_s=time.process_time() - c0)
     Path(path).write_text(json.dumps(r))
     print(f"{path}: score {r['score']:.5g} in {r['wall_s']:.0f} s", flush=True)
 
@@ -63,7 +70,7 @@ def run(args):
                 for kind in kinds:
                     path = out / f"{optimizer}_{kind}_s{seed}.json"
                     if not path.exists():
-                        jobs.append((args.family, kind, optimizer, seed, args.budget, str(path)))
+                        jobs.append((args.family, kind, optimizer, seed, args.budget, str(path), args.rate, args.start))
     print(f"{len(jobs)} searches to run, {args.jobs} at a time", flush=True)
     with multiprocessing.get_context("fork").Pool(args.jobs, maxtasksperchild=1) as pool:
         for _ in pool.imap_unordered(_job, jobs):
@@ -154,6 +161,8 @@ def main():
     r.add_argument("--controllers")
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--out", default="results/campaign")
+    r.add_argument("--rate", type=float, help="control rate, Hz (default: the family's)")
+    r.add_argument("--start", help="directory of <controller>.yaml gain files to start from")
     r.set_defaults(func=run)
     s = sub.add_parser("report")
     s.add_argument("--out", default="results/campaign")

@@ -35,11 +35,21 @@ class Rig(VirtualArm):
         return time.monotonic() - t0
 
     def enable(self):
-        self.run(1.0, until=lambda b: math.isfinite(b.sample.stamp))   # the first feedback
-        ok, why = self.bridge.enable(True, time.monotonic())
+        """Enable the bridge and its drives. A stall of this process before or while the drives
+        enable (no feedback or no heartbeat for the rig's timeout: 50.2 ms against a test's 50 ms
+        on a slow day) faults it, which is not these tests' subject: reset, as an operator
+        would, and enable again, at most twice."""
+        for _ in range(3):
+            self.run(1.0, until=lambda b: math.isfinite(b.sample.stamp))   # the first feedback
+            ok, why = self.bridge.enable(True, time.monotonic())
+            if ok:
+                self.run(1.0, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()) or b.mode is Mode.FAULT)
+                why = self.bridge.cause
+            if not any(k in why for k in ("no feedback", "no heartbeat")):
+                break
+            self.bridge.reset_fault()
         assert ok, why
-        self.run(0.5, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()))
-        assert all(self.drives.enabled()), [self.drives.state(i) for i in range(2)]
+        assert all(self.drives.enabled()), ([self.drives.state(i) for i in range(2)], self.bridge.mode, why)
 
     @property
     def emu(self):

@@ -8,8 +8,9 @@ import time
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, last_cmd, rate_args, set_params, start_loop, wait_for
+from nodehelp import CFG, clear, diag, enable, last_cmd, rate_args, set_params, stack_rate, start_loop, wait_for
 
+from cfontsm_ros.config import controller_gains
 from cfontsm_ros.tools.processes import start_node, stop_node
 
 pytestmark = [pytest.mark.ros, pytest.mark.process, pytest.mark.slow]
@@ -160,13 +161,18 @@ def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
 
 
 def test_burst_of_parameter_sets_while_running(rec, nodes):
+    # k1 up to 1.3 times the running band's (5.4 at 500 Hz, 41 at 1 kHz): values the law may
+    # take, not a gain that would fault it on tracking at the suite's rate
+    k1 = controller_gains("cfontsm", rate_hz=stack_rate())["k1"]
     start_loop(rec, nodes)
     for k in range(30):
-        results, values = set_params(rec, {"cfontsm.k1": [40.0 + k, 41.0 + k]})
+        want = [round(x * (1.0 + 0.01 * k), 6) for x in k1]
+        results, values = set_params(rec, {"cfontsm.k1": want})
         assert results[0].successful, results[0].reason
-    assert values[0] == [69.0, 70.0]
+    assert values[0] == want
     rec.spin_for(0.5)
-    assert diag(rec)["mode"] == "running"
+    d = diag(rec)
+    assert d["mode"] == "running", d
 
 
 @pytest.mark.parametrize("body,name", [
