@@ -19,11 +19,13 @@ split in two). Run it under ``nice``: it is hours of CPU.
 and spread; which optimiser has the lower median per controller; and the ranking of the
 controllers by median best score with the first three seeds and with all four.
 
-    python bench/tuning_campaign.py ship --optimizer sobol-nm [--seed 1] [--out results/campaign] [--to config/gains]
+    python bench/tuning_campaign.py ship --optimizer sobol-nm [--seed 1 | --seeds 1,2,3] [--out results/campaign]
+        [--to config/gains] [--start-name TEXT]
 
 ``ship`` writes each controller's search of that optimiser and seed (without ``--seed``: its best
-seed) as the parameter file ``cfontsm tune`` writes for it (the same command gives the same
-file from the same start: the gains shipped when it ran, named in the header).
+seed, of ``--seeds`` if given) as the parameter file ``cfontsm tune`` writes for it (the same
+command gives the same file from the same start: the gains shipped when it ran, or those the
+campaign's ``--start`` held, which ``--start-name`` names in the header).
 """
 
 from __future__ import annotations
@@ -132,20 +134,25 @@ def ship(args):
 
     start = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     runs = [json.loads(p.read_text()) for p in Path(args.out).glob(f"{args.optimizer}_*.json")]
+    seeds = [args.seed] if args.seed is not None else [int(s) for s in args.seeds.split(",")] if args.seeds else None
     for kind in CONTROLLERS:
-        mine = [r for r in runs if r["kind"] == kind and args.seed in (None, r["seed"])]
+        mine = [r for r in runs if r["kind"] == kind and (seeds is None or r["seed"] in seeds)]
         if not mine:
             continue
         r = min(mine, key=lambda r: r["score"])
         r["metrics"] = max(r["per_scenario"], key=lambda m: objective(m, 1.0))
         fam = Family.load(r["family"])
         path = Path(args.to) / f"{kind}.yaml"
-        command = (f"cfontsm tune --controller {kind} --family {r['family']} --optimizer {args.optimizer}"
-                   f" --budget {r['budget']} --seed {r['seed']} --out config/gains/{kind}.yaml")
+        rate = f" --rate {r['rate_hz']:g}" if r.get("rate_hz") else ""
+        gains = (" --gains F" if args.start_name else f" --gains {r['start'][0]}") if r.get("start") else ""
+        command = (f"cfontsm tune --controller {kind} --family {r['family']}{rate} --optimizer {args.optimizer}"
+                   f" --budget {r['budget']} --seed {r['seed']}{gains} --out {path}")
         text = gains_file(r, command, f"family {fam.name} ({fam.plants} plants, mean + worst 20 %)", "plant")
         head, body = text.split("controller:", 1)
-        which = f"seed {args.seed}, as for every controller" if args.seed is not None else f"the best of {len(mine)} seeds"
-        path.write_text(f"{head}# Started from the gains shipped at {start}; {which}.\n"
+        which = (f"seed {args.seed}, as for every controller" if args.seed is not None
+                 else f"the best of seeds {sorted(x['seed'] for x in mine)}")
+        origin = f"F = {args.start_name.format(kind=kind)}" if args.start_name else f"the gains shipped at {start}"
+        path.write_text(f"{head}# Started from {origin}; {which}.\n"
                         f"controller:{body}")
         print(f"{path}: seed {r['seed']}, objective {r['score']:.5g}")
 
@@ -171,6 +178,8 @@ def main():
     h = sub.add_parser("ship")
     h.add_argument("--optimizer", required=True)
     h.add_argument("--seed", type=int)
+    h.add_argument("--seeds", help="the best of these seeds (default: of every seed)")
+    h.add_argument("--start-name", help="the start, for the header ({kind}: the controller)")
     h.add_argument("--out", default="results/campaign")
     h.add_argument("--to", default="config/gains")
     h.set_defaults(func=ship)

@@ -161,7 +161,7 @@ def test_second_commander_on_motor_torque_cmd_zeroes_the_plant(rec, nodes):
 
 
 def test_burst_of_parameter_sets_while_running(rec, nodes):
-    # k1 up to 1.3 times the running band's (5.4 at 500 Hz, 41 at 1 kHz): values the law may
+    # k1 up to 1.3 times the running band's (25 at 250 Hz, 41 at 1 kHz): values the law may
     # take, not a gain that would fault it on tracking at the suite's rate
     k1 = controller_gains("cfontsm", rate_hz=stack_rate())["k1"]
     start_loop(rec, nodes)
