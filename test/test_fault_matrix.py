@@ -40,7 +40,7 @@ def test_plant_restarted(rec, nodes):
     # 5 s, as for SIGSTOP: a plant killed while it holds its shared-memory port's lock holds
     # the controller inside publish until Fast DDS's health check gives up (1 s each; README, "Safety")
     wait_for(rec, lambda: last_cmd(rec) == [0.0, 0.0], 5.0, "zero torque after the plant died")
-    nodes("sim_plant", [CFG / "sim_plant.yaml"])
+    nodes("sim_plant", [CFG / "sim_plant.yaml"], rate_args())  # at the loop's rate, as the first
     clear(rec)
     wait_for(rec, lambda: len(rec.decode()["joint_states"]) > 50, 30, "joint_states from the new plant")
     enable(rec)
