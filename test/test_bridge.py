@@ -16,6 +16,7 @@ from cfontsm_ros.emulation.emulator import Faults
 from cfontsm_ros.emulation.loopback import RATED_MNM, VirtualArm
 from cfontsm_ros.hardware.cia402_drives import Cia402Drives
 from cfontsm_ros.runtime.checks import Mode
+from cfontsm_ros.tools.observer import STALLS
 
 PROTOCOLS = ("mit", "cia402")
 RATED = list(RATED_MNM)
@@ -45,7 +46,7 @@ class Rig(VirtualArm):
             if ok:
                 self.run(1.0, tau=[0.0, 0.0], until=lambda b: all(b.drives.enabled()) or b.mode is Mode.FAULT)
                 why = self.bridge.cause
-            if not any(k in why for k in ("no feedback", "no heartbeat")):
+            if not any(k in why for k in STALLS):
                 break
             self.bridge.reset_fault()
         assert ok, why
