@@ -88,30 +88,48 @@ def last_cmd(rec):
 
 
 
-def set_params(rec, params, node="controller"):
-    from rcl_interfaces.srv import GetParameters, SetParameters
-    from rclpy.parameter import Parameter
+class ParameterClient:
+    """``set(params) -> (results, values)`` on the parameter services of ``node``: the
+    results of one SetParameters call of all of ``params``, then the values read back. One
+    client for many sets, as a tuning tool keeps one (each new client is discovered anew by
+    the node's middleware, work a burst of sets need not add to the loop's)."""
 
-    cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
-    get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
+    def __init__(self, rec, node="controller"):
+        from rcl_interfaces.srv import GetParameters, SetParameters
+        self.rec = rec
+        self.cli = rec.node.create_client(SetParameters, f"{node}/set_parameters")
+        self.get = rec.node.create_client(GetParameters, f"{node}/get_parameters")
+        if not (self.cli.wait_for_service(timeout_sec=20.0) and self.get.wait_for_service(timeout_sec=20.0)):
+            self.close()
+            raise AssertionError(f"no parameter services of {node} in 20 s")
 
-    def call(client, request, what):
+    def _call(self, client, request, what):
         """The response, asking again up to twice: a response can be lost while the server
         still matches this new client's reader (once in CI, 10 s without one). A set of the
         same values is idempotent."""
         for _ in range(3):
             fut = client.call_async(request)
-            if rec.spin_for(5.0, until=fut.done):
+            if self.rec.spin_for(5.0, until=fut.done):
                 return fut.result()
         raise AssertionError(f"no response to {what} in 3 tries of 5 s")
 
-    try:
-        assert cli.wait_for_service(timeout_sec=20.0) and get.wait_for_service(timeout_sec=20.0)
-        results = call(cli, SetParameters.Request(
+    def set(self, params):
+        from rcl_interfaces.srv import GetParameters, SetParameters
+        from rclpy.parameter import Parameter
+        results = self._call(self.cli, SetParameters.Request(
             parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in params.items()]), "set_parameters").results
-        got = call(get, GetParameters.Request(names=list(params)), "get_parameters")
-        values = [list(v.double_array_value) or v.double_value for v in got.values]
-        return results, values
+        got = self._call(self.get, GetParameters.Request(names=list(params)), "get_parameters")
+        return results, [list(v.double_array_value) or v.double_value for v in got.values]
+
+    def close(self):
+        self.rec.node.destroy_client(self.cli)
+        self.rec.node.destroy_client(self.get)
+
+
+def set_params(rec, params, node="controller"):
+    """One set through a client of its own (:class:`ParameterClient`), as ``ros2 param set``."""
+    client = ParameterClient(rec, node)
+    try:
+        return client.set(params)
     finally:
-        rec.node.destroy_client(cli)
-        rec.node.destroy_client(get)
+        client.close()

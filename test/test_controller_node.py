@@ -122,8 +122,9 @@ def test_states_that_stopped_for_longer_than_state_timeout_are_a_fault_though_th
     time.sleep(0.1)  # no tick: the loop was held
     assert run(node, 1) == [[0.0, 0.0]]
     assert node.loop.mode.value == "fault", node.loop.cause
-    assert re.fullmatch(r"joint state is stale: none arrived for \d+\.\d ms before this one \(limit 50 ms\)",
-                        node.loop.cause), node.loop.cause
+    # and the cause says the loop itself was held (100 periods at 1 kHz), not only the states
+    assert re.fullmatch(r"joint state is stale: none arrived for \d+\.\d ms before this one \(limit 50 ms\) "
+                        r"\((\d+) periods passed without a tick before this one\)", node.loop.cause), node.loop.cause
     node._on_state(state())
     time.sleep(0.1)  # a wait while disabled is none of the next enable's business
     node._on_state(state())

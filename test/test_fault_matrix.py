@@ -8,7 +8,19 @@ import time
 
 import numpy as np
 import pytest
-from nodehelp import CFG, clear, diag, enable, last_cmd, rate_args, set_params, stack_rate, start_loop, wait_for
+from nodehelp import (
+    CFG,
+    ParameterClient,
+    clear,
+    diag,
+    enable,
+    last_cmd,
+    rate_args,
+    set_params,
+    stack_rate,
+    start_loop,
+    wait_for,
+)
 
 from cfontsm_ros.config import controller_gains
 from cfontsm_ros.tools.processes import start_node, stop_node
@@ -165,14 +177,18 @@ def test_burst_of_parameter_sets_while_running(rec, nodes):
     # take, not a gain that would fault it on tracking at the suite's rate
     k1 = controller_gains("cfontsm", rate_hz=stack_rate())["k1"]
     start_loop(rec, nodes)
-    for k in range(30):
-        want = [round(x * (1.0 + 0.01 * k), 6) for x in k1]
-        results, values = set_params(rec, {"cfontsm.k1": want})
-        assert results[0].successful, results[0].reason
+    client = ParameterClient(rec)  # one, as a tuning tool (rqt_reconfigure) keeps
+    try:
+        for k in range(30):
+            want = [round(x * (1.0 + 0.01 * k), 6) for x in k1]
+            results, values = client.set({"cfontsm.k1": want})
+            assert results[0].successful, results[0].reason
+    finally:
+        client.close()
     assert values[0] == want
     rec.spin_for(0.5)
     d = diag(rec)
-    assert d["mode"] == "running", d
+    assert d["mode"] == "running", f"{d}"  # whole: the cause, missed periods and tick periods
 
 
 @pytest.mark.parametrize("body,name", [

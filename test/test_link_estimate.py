@@ -96,7 +96,10 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
     sample is older, and the arm moves meanwhile). Joint 1's torque holds a deflection of a few
     mrad; joint 2's swings at 12 rad/s, where the link moves little for the deflection it
     makes, so that sample's age (the emulator's thread may be late on a loaded host) stays
-    small beside it."""
+    small beside it. The premise: the bridge takes 200+ samples a second (its loop asks for about
+    1000). The estimator takes the motor angle as moving linearly between two samples; at 100
+    a second, joint 2's error rises to 0.3 of the deflection, at 50 to 0.95 (the cable's mode is
+    near 30 Hz), so a host that cycles slower skips this test with the figure."""
     from cfontsm_ros.emulation.loopback import VirtualArm
 
     arm = VirtualArm("mit", feedback="motor", feedback_timeout=0.5, estimator=_estimator())
@@ -107,7 +110,7 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
             b.cycle(time.monotonic(), None)
             time.sleep(0.0008)
         assert b.enable(True, time.monotonic())[0]
-        raw, est = [], []
+        raw, est, stamps = [], [], set()
         t0 = time.monotonic()
         while time.monotonic() - t0 < 2.0:
             t = time.monotonic() - t0
@@ -116,8 +119,12 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
                 true = arm.emulator.plant.th - arm.emulator.plant.q
                 raw.append(true)
                 est.append((s.th - s.q) - true)
+                stamps.add(s.stamp)
             time.sleep(0.0008)
         assert b.mode.value == "running", b.cause
+        if len(stamps) < 200:  # over the last second
+            pytest.skip(f"the estimate not judged: the bridge took {len(stamps)} samples in 1 s, under 200 "
+                        "(the host is slow or loaded)")
         raw, est = np.sqrt(np.mean(np.square(raw), axis=0)), np.sqrt(np.mean(np.square(est), axis=0))
         assert raw[0] > 1e-3 and np.all(est < 0.5 * raw), (est, raw)
     finally:

@@ -308,14 +308,15 @@ class ControllerLoop:
         if self.mode != Mode.RUNNING:
             return Output(self._zero)
         ctrl = self.ctrl
+        t = steady - self.t_enable
+        due = int(t * self.rate_hz) + 1  # periods since enable, this one included
+        held = max(due - self._periods - 1, 0)  # periods that passed without a tick, just before this one
+        self.missed_periods += held
+        self._periods = max(due, self._periods + 1)
         try:
             # applied: the torque the drives report for the sample, TDE's tau(t - L) (None: our own)
             stamp, t_sample, q, dq, applied = self._measure(now, steady)
-            t = steady - self.t_enable
             q_d, dq_d, ddq_d = self.reference.at(t)  # lists: no numpy in update
-            due = int(t * self.rate_hz) + 1  # periods since enable, this one included
-            self.missed_periods += max(due - self._periods - 1, 0)
-            self._periods = max(due, self._periods + 1)
             tau = ctrl.update_list(t_sample, q, q_d, dq_d, ddq_d, dq=dq, tau_applied=applied)
             sig = ctrl.signals
             check_limit(self.joints, sig["e"], self._error_limits, "tracking error", "tracking_error_limit", "rad")
@@ -323,7 +324,8 @@ class ControllerLoop:
                 check_limit(self.joints, dq or [a - b for a, b in zip(dq_d, sig["de"])], self._velocity_limits,
                             "velocity", "velocity_limit", "rad/s")
         except (ValueError, ControlError) as exc:
-            self.fault(str(exc))
+            # a loop held for periods (not scheduled) lets the arm move with no torque of ours: say so
+            self.fault(f"{exc}" + (f" ({held} periods passed without a tick before this one)" if held > 1 else ""))
             return Output(self._zero)
         except ArithmeticError as exc:  # not expected of checked inputs: a bug, ended safely
             self.fault(f"internal error, {type(exc).__name__}: {exc}")
