@@ -95,11 +95,11 @@ def test_the_bridge_estimates_the_link_angle_of_motor_encoders():
     the cable's (compared, not the angles: the plant's state is read when the cycle ends, the
     sample is older, and the arm moves meanwhile). Joint 1's torque holds a deflection of a few
     mrad; joint 2's swings at 12 rad/s, where the link moves little for the deflection it
-    makes, so that sample's age (the emulator's thread may be late on a loaded host) stays
-    small beside it. The premise: the bridge takes 200+ samples a second (its loop asks for about
-    1000). The estimator takes the motor angle as moving linearly between two samples; at 100
-    a second, joint 2's error rises to 0.3 of the deflection, at 50 to 0.95 (the cable's mode is
-    near 30 Hz), so a host that cycles slower skips this test with the figure."""
+    makes. The premise: the bridge takes 200+ samples a second (its loop asks for about 1000).
+    The estimator takes the motor angle as moving linearly between two samples; at 100 a second
+    joint 2's error rises to about 0.3 of the deflection, at 50 to 0.8-0.95, whether or not the
+    truth is taken at the sample's stamp (the cable's mode is near 30 Hz), so a host that
+    cycles slower skips this test with the figure."""
     from cfontsm_ros.emulation.loopback import VirtualArm
 
     arm = VirtualArm("mit", feedback="motor", feedback_timeout=0.5, estimator=_estimator())
